@@ -1,0 +1,272 @@
+/*
+ * gentrack: online multi-object tracking (GenTrack3) in C99, no heap.
+ *
+ * The caller owns all memory. The usual sequence is
+ *
+ *     gentrack_config cfg;
+ *     gentrack_config_default(&cfg);
+ *     cfg.max_targets = 32;                  (change capacities as needed)
+ *     size_t need = gentrack_mem_size(&cfg); (0 means: invalid config)
+ *     gentrack_tracker *trk;
+ *     gentrack_init(&trk, &cfg, buffer, need);
+ *
+ * `buffer` must be aligned to GENTRACK_ARENA_ALIGN bytes. The library never
+ * reads or writes outside it, keeps no global state and calls no allocator or
+ * stdio function. Equation numbers refer to the GenTrack3 paper.
+ */
+#ifndef GENTRACK_GENTRACK_H
+#define GENTRACK_GENTRACK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(_WIN32) && defined(GENTRACK_SHARED_BUILD)
+#define GENTRACK_API __declspec(dllexport)
+#elif defined(__GNUC__) && (__GNUC__ >= 4)
+#define GENTRACK_API __attribute__((visibility("default")))
+#else
+#define GENTRACK_API
+#endif
+
+/* ---- version ----------------------------------------------------------- */
+
+#define GENTRACK_VERSION_MAJOR 0
+#define GENTRACK_VERSION_MINOR 1
+#define GENTRACK_VERSION_PATCH 0
+/* One integer for comparisons: 0xMMmmpp. */
+#define GENTRACK_VERSION_NUMBER \
+    ((GENTRACK_VERSION_MAJOR << 16) | (GENTRACK_VERSION_MINOR << 8) | GENTRACK_VERSION_PATCH)
+
+/* "MAJOR.MINOR.PATCH" of the library that is linked (may differ from the header). */
+GENTRACK_API const char *gentrack_version(void);
+/* GENTRACK_VERSION_NUMBER of the library that is linked. */
+GENTRACK_API uint32_t gentrack_version_number(void);
+
+/* ---- status codes -------------------------------------------------------- */
+
+/* Every fallible call returns one of these. Configuration errors name the
+ * field that is wrong, so a caller can report it without guessing. */
+typedef enum gentrack_status {
+    GENTRACK_OK = 0,
+    GENTRACK_ERR_NULL,              /* a required pointer argument is NULL */
+    GENTRACK_ERR_MEM_TOO_SMALL,     /* arena smaller than gentrack_mem_size() */
+    GENTRACK_ERR_MEM_MISALIGNED,    /* arena not aligned to GENTRACK_ARENA_ALIGN */
+    GENTRACK_ERR_OVERFLOW,          /* the configuration's arena size overflows size_t */
+    GENTRACK_ERR_CORRUPT,           /* invariant check failed: memory was overwritten */
+    GENTRACK_ERR_BAD_ARGUMENT,      /* a non-config argument is out of its documented range */
+    /* configuration: capacities */
+    GENTRACK_ERR_CFG_MAX_TARGETS,   /* max_targets not in [1, GENTRACK_MAX_TARGETS_LIMIT] */
+    GENTRACK_ERR_CFG_MAX_DETECTIONS,/* max_detections not in [1, GENTRACK_MAX_DETECTIONS_LIMIT] */
+    GENTRACK_ERR_CFG_PARTICLES,     /* particles not in [1, GENTRACK_PARTICLES_LIMIT] */
+    GENTRACK_ERR_CFG_PSO_ITERATIONS,/* pso_iterations > GENTRACK_PSO_ITERATIONS_LIMIT */
+    GENTRACK_ERR_CFG_HISTORY,       /* history_len not in [2, LIMIT] or regression_window not in [1, history_len] */
+    GENTRACK_ERR_CFG_DESCRIPTOR,    /* descriptor_len > GENTRACK_DESCRIPTOR_LIMIT */
+    GENTRACK_ERR_CFG_IMAGE_SIZE,    /* image_width/height not in [1, GENTRACK_IMAGE_LIMIT] */
+    GENTRACK_ERR_CFG_GRID_CELL,     /* grid_cell is 0, larger than the image, or makes the grid too large */
+    GENTRACK_ERR_CFG_SOLVER_CAPACITY,/* solver_capacity not in [1, GENTRACK_SOLVER_LIMIT] */
+    GENTRACK_ERR_CFG_MAX_AGE,       /* max_age not in [1, GENTRACK_MAX_AGE_LIMIT] */
+    GENTRACK_ERR_CFG_CONFIRM_HITS,  /* confirm_hits not in [1, max_age] */
+    GENTRACK_ERR_CFG_MAX_COAST,     /* max_coast not in [1, GENTRACK_MAX_AGE_LIMIT] */
+    /* configuration: weights and thresholds (each must be finite) */
+    GENTRACK_ERR_CFG_SAMPLING,      /* eq.1: eps_x/eps_v/umax/vmax < 0, or lambda_x + lambda_v != 1 */
+    GENTRACK_ERR_CFG_PSO_WEIGHTS,   /* eq.2: sigma_h + sigma_p + sigma_i != 1 or one is negative */
+    GENTRACK_ERR_CFG_FITNESS_WEIGHTS,/* eq.3: lambda_s + lambda_m != 1 or one is negative, or motion_norm <= 0 */
+    GENTRACK_ERR_CFG_SOCIAL,        /* eq.4: xi_p + xi_v != 1, or nei_radius <= 0 */
+    GENTRACK_ERR_CFG_PSO_COEFFS,    /* PSO: c1 + c2 must exceed 4 (Clerc-Kennedy constriction) */
+    GENTRACK_ERR_CFG_COST_WEIGHTS,  /* eq.5: lambda_p + lambda_d + lambda_h != 1 or one is negative */
+    GENTRACK_ERR_CFG_MOTION_COST,   /* eq.6: sigma_u + sigma_d != 1, or iou_height_weight not in [0,1] */
+    GENTRACK_ERR_CFG_COST_CEILING,  /* cost_ceiling not in (0, 1] */
+    GENTRACK_ERR_CFG_WEAK_UPDATE,   /* eq.7-9: rho_re/sigma_g/entrance_penalty not in [0,1], eta <= 1, delta_d not in [-1,1], tau_v < 0 */
+    GENTRACK_ERR_CFG_GRID_INFLATE,  /* eq.11: grid_inflate not in [0, 4] */
+    GENTRACK_ERR_CFG_MASK_RADIUS,   /* eq.12: lambda_D must be > 1 (and finite) */
+    GENTRACK_ERR_CFG_LIFECYCLE,     /* birth_confidence / report_penalty not in [0,1] */
+    GENTRACK_ERR_CFG_ENTRANCES,     /* n_entrances > GENTRACK_MAX_ENTRANCES or an area is not finite */
+    GENTRACK_STATUS_COUNT_          /* not a status: number of codes */
+} gentrack_status;
+
+/* A short English sentence for a status; never NULL (unknown codes get a
+ * generic text). The strings are static and constant. */
+GENTRACK_API const char *gentrack_strerror(gentrack_status status);
+
+/* ---- limits ------------------------------------------------------------------ */
+
+/* Hard ceilings on the capacities. They keep every index inside the integer
+ * types the library uses and keep the size arithmetic far from overflow on
+ * 32-bit targets; gentrack_config_validate() enforces them. */
+#define GENTRACK_MAX_TARGETS_LIMIT      4096u
+#define GENTRACK_MAX_DETECTIONS_LIMIT   8192u
+#define GENTRACK_PARTICLES_LIMIT        1024u
+#define GENTRACK_PSO_ITERATIONS_LIMIT   64u
+#define GENTRACK_HISTORY_LIMIT          256u
+#define GENTRACK_DESCRIPTOR_LIMIT       4096u
+#define GENTRACK_IMAGE_LIMIT            16384u
+#define GENTRACK_SOLVER_LIMIT           1024u
+#define GENTRACK_MAX_AGE_LIMIT          100000u
+/* Grid labels are 16-bit: a grid may have at most this many provisional
+ * labels, ceil(cols/2) * ceil(rows/2) for 8-connectivity. */
+#define GENTRACK_GRID_LABEL_LIMIT       65535u
+#define GENTRACK_MAX_ENTRANCES          4u
+
+/* ---- configuration ---------------------------------------------------------- */
+
+/* An axis-aligned image rectangle in pixels (top-left x, y, width, height). */
+typedef struct gentrack_rect {
+    float x, y, w, h;
+} gentrack_rect;
+
+/* Every capacity and every tunable of the tracker. gentrack_config_default()
+ * fills all fields; docs/parameters.md maps each to the paper's symbol. */
+typedef struct gentrack_config {
+    /* capacities: they fix the arena size */
+    uint32_t max_targets;       /* live tracks at once (k) */
+    uint32_t max_detections;    /* detections per frame (D); more are dropped by lowest confidence */
+    uint32_t particles;         /* particles per target (S) */
+    uint32_t pso_iterations;    /* PSO iterations per frame (0 disables PSO refinement) */
+    uint32_t history_len;       /* past states kept per track for velocity regression (H) */
+    uint32_t regression_window; /* frames used by the velocity regression (F, 0 < F <= H) */
+    uint32_t descriptor_len;    /* appearance descriptor floats per box (0: motion only) */
+    uint32_t image_width;       /* largest image the tracker sees (I_w), pixels */
+    uint32_t image_height;      /* (I_h) */
+    uint32_t grid_cell;         /* occupancy grid cell size g_x = g_y, pixels (eq.11) */
+    uint32_t solver_capacity;   /* largest tracks-or-detections side of one assignment problem */
+    uint32_t max_age;           /* maximum age (d_max, eq.7 and eq.10), frames */
+    uint32_t confirm_hits;      /* matches before a track is reported (tentative stage) */
+    uint32_t max_coast;         /* a weak track is removed after this many unmatched frames,
+                                   whatever eq.7 says (bounds its life when f_g is near 1) */
+
+    /* eq.1: random motion model */
+    float eps_x;                /* epsilon_X: state exploration gain */
+    float eps_v;                /* epsilon_V: velocity exploration gain */
+    float lambda_x;             /* lambda_X, with lambda_x + lambda_v = 1 */
+    float lambda_v;             /* lambda_V */
+    float umax_x;               /* U_X^max as a fraction of the previous box size */
+    float umax_v;               /* U_V^max as a fraction of the previous box size */
+    float vmax;                 /* V^max as a fraction of the box size per frame */
+
+    /* eq.2-4: PSO fitness */
+    float sigma_h;              /* history fitness weight */
+    float sigma_p;              /* exploration (personal best) fitness weight */
+    float sigma_i;              /* social (interaction) fitness weight */
+    float lambda_s;             /* eq.3 appearance weight (treated as 0 without a callback) */
+    float lambda_m;             /* eq.3 motion weight */
+    float motion_norm;          /* d_{o,m} as a multiple of the target's box diagonal */
+    float xi_p;                 /* eq.4 position weight, xi_p + xi_v = 1 */
+    float xi_v;                 /* eq.4 velocity weight */
+    float nei_radius;           /* epsilon_nei as a multiple of the target's box diagonal */
+    float pso_c1;               /* cognitive coefficient (Clerc-Kennedy, c1 + c2 > 4) */
+    float pso_c2;               /* social coefficient */
+
+    /* eq.5-6: matching cost */
+    float lambda_p;             /* particle motion cost weight */
+    float lambda_d;             /* detection confidence weight */
+    float lambda_h;             /* track penalty weight; lambda_p + lambda_d + lambda_h = 1 */
+    float sigma_u;              /* IoU cost weight; sigma_u + sigma_d = 1 */
+    float sigma_d;              /* centre distance cost weight */
+    float iou_height_weight;    /* eq.6 IoU: weight of the height-interval IoU against 2-D IoU */
+    float cost_ceiling;         /* pairs costing more stay unmatched, in (0, 1] */
+
+    /* eq.7-9: weak tracks */
+    float rho_re;               /* recovery threshold rho_re */
+    float eta;                  /* sigma = eta * max_age, eta > 1 */
+    float entrance_penalty;     /* Delta_e inside entrance areas */
+    float delta_d;              /* velocity cosine threshold for neighbour-driven update */
+    float sigma_g;              /* trust of the PSO global best in eq.8 */
+    float tau_v;                /* eq.9 speed gate, pixels per frame */
+
+    /* eq.11-12: association */
+    float grid_inflate;         /* epsilon: box inflation ratio on the grid */
+    float lambda_D;             /* valid-pair radius as a multiple of the detection diagonal (> 1) */
+
+    /* lifecycle */
+    float birth_confidence;     /* unmatched detections below this do not start tracks */
+    float report_penalty;       /* weak tracks are reported while penalty < this */
+
+    uint32_t n_entrances;       /* entrance areas in use (<= GENTRACK_MAX_ENTRANCES) */
+    gentrack_rect entrances[GENTRACK_MAX_ENTRANCES];
+
+    uint64_t seed;              /* PRNG seed: same seed and input give bit-identical output */
+} gentrack_config;
+
+/* Fills every field with the documented defaults (docs/parameters.md).
+ * Does nothing when cfg is NULL. */
+GENTRACK_API void gentrack_config_default(gentrack_config *cfg);
+
+/* GENTRACK_OK, or the code naming the first field that is wrong. */
+GENTRACK_API gentrack_status gentrack_config_validate(const gentrack_config *cfg);
+
+/* ---- memory ------------------------------------------------------------------ */
+
+/* Required alignment of the arena passed to gentrack_init(). */
+#define GENTRACK_ARENA_ALIGN 8u
+
+/* Arena bytes for cfg, computed by the same routine that lays the tracker out.
+ * Returns 0 when cfg is NULL or invalid (gentrack_config_validate() says why). */
+GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
+
+/*
+ * Compile-time upper bound on gentrack_mem_size() for a configuration whose
+ * capacities are the arguments (the weights do not change the size), so
+ * firmware can declare a static arena:
+ *
+ *   static uint64_t arena[GENTRACK_MEM_SIZE_BOUND(32, 64, 16, 16, 0, 640, 480, 8, 64) / 8];
+ *
+ * T max_targets, D max_detections, S particles, H history_len, A descriptor_len,
+ * W, HI image size, C grid_cell, K solver_capacity. The bound holds in every
+ * build type (it includes debug guard bytes) and is checked by the tests
+ * against gentrack_mem_size() on many configurations.
+ */
+#define GENTRACK_MEM_SIZE_BOUND(T, D, S, H, A, W, HI, C, K)                                   \
+    ((size_t)(4096u                                                                        \
+     + (size_t)(T) * (1024u + 48u * (size_t)(S) + 24u * (size_t)(H) + 8u * (size_t)(A))      \
+     + (size_t)(D) * (128u + 4u * (size_t)(A))                                              \
+     + (size_t)(K) * 96u                                                                  \
+     + (((size_t)(W) + (C) - 1u) / (C) + 2u) * (((size_t)(HI) + (C) - 1u) / (C) + 2u) * 3u))
+
+/* The tracker. Opaque: it lives inside the caller's arena. */
+typedef struct gentrack_tracker gentrack_tracker;
+
+/*
+ * Validates cfg, checks that mem is large enough and aligned, and places the
+ * tracker inside mem. On success *trk points into mem; on failure *trk is set
+ * to NULL (when trk is not NULL) and mem is left untouched. The arena may be
+ * reused by calling gentrack_init() again; there is nothing to free.
+ */
+GENTRACK_API gentrack_status gentrack_init(gentrack_tracker **trk, const gentrack_config *cfg,
+                                           void *mem, size_t size);
+
+/* Forgets every track and re-seeds the PRNG with the configured seed, so the
+ * tracker behaves exactly as after gentrack_init(). */
+GENTRACK_API gentrack_status gentrack_reset(gentrack_tracker *trk);
+
+/* The configuration the tracker was initialised with (NULL for NULL). */
+GENTRACK_API const gentrack_config *gentrack_get_config(const gentrack_tracker *trk);
+
+/*
+ * Invariant checker (in the spirit of o1heap): verifies the tracker header,
+ * that every internal pointer lies inside the arena, and, in builds with
+ * guards (GENTRACK_GUARDS, on when assertions are), that no guard byte
+ * between sub-objects was overwritten. GENTRACK_OK or GENTRACK_ERR_CORRUPT.
+ */
+GENTRACK_API gentrack_status gentrack_check(const gentrack_tracker *trk);
+
+/* Diagnostics counters, cumulative since init or reset. */
+typedef struct gentrack_diagnostics {
+    size_t arena_bytes;         /* bytes of the arena in use (= gentrack_mem_size()) */
+    uint32_t guard_bytes;       /* guard bytes per sub-object (0 in release builds) */
+    uint32_t sub_objects;       /* sub-objects placed in the arena */
+} gentrack_diagnostics;
+
+GENTRACK_API gentrack_status gentrack_get_diagnostics(const gentrack_tracker *trk,
+                                                      gentrack_diagnostics *out);
+
+
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GENTRACK_GENTRACK_H */

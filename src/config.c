@@ -1,0 +1,174 @@
+/* Configuration defaults and validation. Defaults and their paper symbols are
+ * listed in docs/parameters.md. */
+#include <math.h>
+#include <string.h>
+
+#include "gentrack/gentrack.h"
+#include "grid.h"
+
+void gentrack_config_default(gentrack_config *cfg)
+{
+    if (!cfg)
+        return;
+    memset(cfg, 0, sizeof(*cfg));
+    /* capacities: a host-sized default (MOTChallenge 1080p, crowds of a few
+     * hundred); firmware lowers them (docs/memory.md). */
+    cfg->max_targets = 256;
+    cfg->max_detections = 512;
+    cfg->particles = 16;
+    cfg->pso_iterations = 3;
+    cfg->history_len = 16;
+    cfg->regression_window = 8;
+    cfg->descriptor_len = 0;
+    cfg->image_width = 1920;
+    cfg->image_height = 1080;
+    cfg->grid_cell = 8;
+    cfg->solver_capacity = 256;
+    cfg->max_age = 30;
+    cfg->confirm_hits = 2;
+    cfg->max_coast = 30;
+
+    cfg->eps_x = 0.05f;
+    cfg->eps_v = 0.02f;
+    cfg->lambda_x = 0.5f;
+    cfg->lambda_v = 0.5f;
+    cfg->umax_x = 1.0f;
+    cfg->umax_v = 1.0f;
+    cfg->vmax = 0.25f;
+
+    cfg->sigma_h = 0.5f;
+    cfg->sigma_p = 0.3f;
+    cfg->sigma_i = 0.2f;
+    cfg->lambda_s = 0.3f;
+    cfg->lambda_m = 0.7f;
+    cfg->motion_norm = 1.0f;
+    cfg->xi_p = 0.7f;
+    cfg->xi_v = 0.3f;
+    cfg->nei_radius = 1.0f;
+    cfg->pso_c1 = 2.05f;
+    cfg->pso_c2 = 2.05f;
+
+    cfg->lambda_p = 0.8f;
+    cfg->lambda_d = 0.1f;
+    cfg->lambda_h = 0.1f;
+    cfg->sigma_u = 0.7f;
+    cfg->sigma_d = 0.3f;
+    cfg->iou_height_weight = 0.3f;
+    cfg->cost_ceiling = 0.8f;
+
+    cfg->rho_re = 0.5f;
+    cfg->eta = 1.5f;
+    cfg->entrance_penalty = 0.0f;
+    cfg->delta_d = 0.8f;
+    cfg->sigma_g = 0.3f;
+    cfg->tau_v = 0.5f;
+
+    cfg->grid_inflate = 0.25f;
+    cfg->lambda_D = 1.5f;
+
+    cfg->birth_confidence = 0.6f;
+    cfg->report_penalty = 0.5f;
+
+    cfg->n_entrances = 0;
+    cfg->seed = 0x9e3779b97f4a7c15ull;
+}
+
+/* Weights that must sum to one are compared with this tolerance, so values
+ * typed as decimals (0.7 + 0.3) pass in float. */
+#define SUM_TOL 1e-4f
+
+static int finite_nonneg(float x)
+{
+    return isfinite(x) && x >= 0.0f;
+}
+
+static int in_unit(float x)
+{
+    return isfinite(x) && x >= 0.0f && x <= 1.0f;
+}
+
+static int sums_to_one(float a, float b, float c)
+{
+    return finite_nonneg(a) && finite_nonneg(b) && finite_nonneg(c) && fabsf(a + b + c - 1.0f) <= SUM_TOL;
+}
+
+static int in_range_u32(uint32_t x, uint32_t lo, uint32_t hi)
+{
+    return x >= lo && x <= hi;
+}
+
+gentrack_status gentrack_config_validate(const gentrack_config *cfg)
+{
+    uint32_t i, cols, rows;
+
+    if (!cfg)
+        return GENTRACK_ERR_NULL;
+    if (!in_range_u32(cfg->max_targets, 1, GENTRACK_MAX_TARGETS_LIMIT))
+        return GENTRACK_ERR_CFG_MAX_TARGETS;
+    if (!in_range_u32(cfg->max_detections, 1, GENTRACK_MAX_DETECTIONS_LIMIT))
+        return GENTRACK_ERR_CFG_MAX_DETECTIONS;
+    if (!in_range_u32(cfg->particles, 1, GENTRACK_PARTICLES_LIMIT))
+        return GENTRACK_ERR_CFG_PARTICLES;
+    if (cfg->pso_iterations > GENTRACK_PSO_ITERATIONS_LIMIT)
+        return GENTRACK_ERR_CFG_PSO_ITERATIONS;
+    if (!in_range_u32(cfg->history_len, 2, GENTRACK_HISTORY_LIMIT) ||
+        !in_range_u32(cfg->regression_window, 1, cfg->history_len))
+        return GENTRACK_ERR_CFG_HISTORY;
+    if (cfg->descriptor_len > GENTRACK_DESCRIPTOR_LIMIT)
+        return GENTRACK_ERR_CFG_DESCRIPTOR;
+    if (!in_range_u32(cfg->image_width, 1, GENTRACK_IMAGE_LIMIT) ||
+        !in_range_u32(cfg->image_height, 1, GENTRACK_IMAGE_LIMIT))
+        return GENTRACK_ERR_CFG_IMAGE_SIZE;
+    if (cfg->grid_cell == 0 || cfg->grid_cell > cfg->image_width || cfg->grid_cell > cfg->image_height)
+        return GENTRACK_ERR_CFG_GRID_CELL;
+    cols = (cfg->image_width + cfg->grid_cell - 1) / cfg->grid_cell;
+    rows = (cfg->image_height + cfg->grid_cell - 1) / cfg->grid_cell;
+    if (gentrack_grid_label_capacity(cols, rows) > GENTRACK_GRID_LABEL_LIMIT)
+        return GENTRACK_ERR_CFG_GRID_CELL;
+    if (!in_range_u32(cfg->solver_capacity, 1, GENTRACK_SOLVER_LIMIT))
+        return GENTRACK_ERR_CFG_SOLVER_CAPACITY;
+    if (!in_range_u32(cfg->max_age, 1, GENTRACK_MAX_AGE_LIMIT))
+        return GENTRACK_ERR_CFG_MAX_AGE;
+    if (!in_range_u32(cfg->confirm_hits, 1, cfg->max_age))
+        return GENTRACK_ERR_CFG_CONFIRM_HITS;
+    if (!in_range_u32(cfg->max_coast, 1, GENTRACK_MAX_AGE_LIMIT))
+        return GENTRACK_ERR_CFG_MAX_COAST;
+
+    if (!finite_nonneg(cfg->eps_x) || !finite_nonneg(cfg->eps_v) || !finite_nonneg(cfg->umax_x) ||
+        !finite_nonneg(cfg->umax_v) || !finite_nonneg(cfg->vmax) ||
+        !sums_to_one(cfg->lambda_x, cfg->lambda_v, 0.0f))
+        return GENTRACK_ERR_CFG_SAMPLING;
+    if (!sums_to_one(cfg->sigma_h, cfg->sigma_p, cfg->sigma_i))
+        return GENTRACK_ERR_CFG_PSO_WEIGHTS;
+    if (!sums_to_one(cfg->lambda_s, cfg->lambda_m, 0.0f) || !isfinite(cfg->motion_norm) ||
+        cfg->motion_norm <= 0.0f)
+        return GENTRACK_ERR_CFG_FITNESS_WEIGHTS;
+    if (!sums_to_one(cfg->xi_p, cfg->xi_v, 0.0f) || !isfinite(cfg->nei_radius) || cfg->nei_radius <= 0.0f)
+        return GENTRACK_ERR_CFG_SOCIAL;
+    if (!finite_nonneg(cfg->pso_c1) || !finite_nonneg(cfg->pso_c2) || !(cfg->pso_c1 + cfg->pso_c2 > 4.0f))
+        return GENTRACK_ERR_CFG_PSO_COEFFS;
+    if (!sums_to_one(cfg->lambda_p, cfg->lambda_d, cfg->lambda_h))
+        return GENTRACK_ERR_CFG_COST_WEIGHTS;
+    if (!sums_to_one(cfg->sigma_u, cfg->sigma_d, 0.0f) || !in_unit(cfg->iou_height_weight))
+        return GENTRACK_ERR_CFG_MOTION_COST;
+    if (!in_unit(cfg->cost_ceiling) || cfg->cost_ceiling == 0.0f)
+        return GENTRACK_ERR_CFG_COST_CEILING;
+    if (!in_unit(cfg->rho_re) || !in_unit(cfg->sigma_g) || !in_unit(cfg->entrance_penalty) ||
+        !isfinite(cfg->eta) || cfg->eta <= 1.0f || !isfinite(cfg->delta_d) || cfg->delta_d < -1.0f ||
+        cfg->delta_d > 1.0f || !finite_nonneg(cfg->tau_v))
+        return GENTRACK_ERR_CFG_WEAK_UPDATE;
+    if (!isfinite(cfg->grid_inflate) || cfg->grid_inflate < 0.0f || cfg->grid_inflate > 4.0f)
+        return GENTRACK_ERR_CFG_GRID_INFLATE;
+    if (!isfinite(cfg->lambda_D) || cfg->lambda_D <= 1.0f)
+        return GENTRACK_ERR_CFG_MASK_RADIUS;
+    if (!in_unit(cfg->birth_confidence) || !in_unit(cfg->report_penalty))
+        return GENTRACK_ERR_CFG_LIFECYCLE;
+    if (cfg->n_entrances > GENTRACK_MAX_ENTRANCES)
+        return GENTRACK_ERR_CFG_ENTRANCES;
+    for (i = 0; i < cfg->n_entrances; i++) {
+        const gentrack_rect *r = &cfg->entrances[i];
+        if (!isfinite(r->x) || !isfinite(r->y) || !finite_nonneg(r->w) || !finite_nonneg(r->h))
+            return GENTRACK_ERR_CFG_ENTRANCES;
+    }
+    return GENTRACK_OK;
+}

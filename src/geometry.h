@@ -1,0 +1,44 @@
+/* Box geometry used by the cost (eq.5-6), the mask (eq.12) and the grid
+ * (eq.11). Boxes are centre form, as in the paper: (u, v) centre, (w, h)
+ * size, pixels. A box is valid when all four values are finite and w > 0,
+ * h > 0; every function here gives a defined result for invalid boxes, and a
+ * NULL box pointer counts as invalid. */
+#ifndef GENTRACK_GEOMETRY_H
+#define GENTRACK_GEOMETRY_H
+
+typedef struct gentrack_box {
+    float u, v, w, h;
+} gentrack_box;
+
+/* 1 when finite with positive size, else 0. */
+int gentrack_box_valid(const gentrack_box *b);
+
+/* Top-left (x, y, w, h) to centre form and back (no validation; NULL output
+ * pointers are skipped, a NULL box reads as all zeros). */
+gentrack_box gentrack_box_from_tlwh(float x, float y, float w, float h);
+void gentrack_box_to_tlwh(const gentrack_box *b, float *x, float *y, float *w, float *h);
+
+/* Standard 2-D IoU in [0, 1]; 0 when either box is invalid. */
+float gentrack_box_iou(const gentrack_box *a, const gentrack_box *b);
+
+/* IoU of the vertical extents [v - h/2, v + h/2] in [0, 1]; 0 when invalid. */
+float gentrack_box_iou_height(const gentrack_box *a, const gentrack_box *b);
+
+/* eq.6 combined IoU: (1 - wh) * IoU_2D + wh * IoU_height, wh in [0, 1]
+ * (clamped; NaN counts as 0, the plain 2-D IoU). Pedestrian heights are
+ * stable under occlusion and horizontal jitter, so the height term keeps the
+ * cost informative when the 2-D overlap is small. 0 when either box is
+ * invalid. */
+float gentrack_box_iou_combined(const gentrack_box *a, const gentrack_box *b, float wh);
+
+/* Centre distance |c_a - c_b| (Euclidean, pixels); +inf when invalid. */
+float gentrack_box_center_dist(const gentrack_box *a, const gentrack_box *b);
+
+/* C_d of eq.6: centre distance divided by the mean of the two diagonals,
+ * clamped to [0, 1]. 1 when either box is invalid. */
+float gentrack_box_dist_cost(const gentrack_box *a, const gentrack_box *b);
+
+/* Diagonal sqrt(w^2 + h^2); 0 when invalid. */
+float gentrack_box_diag(const gentrack_box *b);
+
+#endif

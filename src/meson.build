@@ -1,0 +1,60 @@
+gentrack_sources = files(
+  'arena.c',
+  'assign.c',
+  'config.c',
+  'geometry.c',
+  'grid.c',
+  'prng.c',
+  'status.c',
+  'tracker.c',
+)
+
+gentrack_c_args = []
+if get_option('guards').enabled()
+  gentrack_c_args += '-DGENTRACK_GUARDS=1'
+elif get_option('guards').disabled()
+  gentrack_c_args += '-DGENTRACK_NO_GUARDS=1'
+endif
+# The library must not depend on a hosted environment: no heap, no stdio.
+gentrack_c_args += cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno')
+
+install_headers('../include/gentrack/gentrack.h', subdir : 'gentrack')
+
+# Internal objects are compiled once and shared by the libraries and by the
+# unit tests, which call internal functions directly.
+gentrack_internal = static_library('gentrack_internal', gentrack_sources,
+  include_directories : inc,
+  c_args : gentrack_c_args,
+  dependencies : m_dep,
+  gnu_symbol_visibility : 'hidden',
+  pic : true,
+  install : false)
+
+# Bare-metal targets have no shared libraries.
+lib_kind = host_machine.system() == 'none' ? 'static' : get_option('default_library')
+gentrack_lib = build_target('gentrack',
+  target_type : lib_kind == 'both' ? 'both_libraries' : lib_kind + '_library',
+  objects : gentrack_internal.extract_all_objects(recursive : true),
+  include_directories : inc,
+  dependencies : m_dep,
+  gnu_symbol_visibility : 'hidden',
+  version : meson.project_version(),
+  install : true)
+
+gentrack_dep = declare_dependency(
+  link_with : gentrack_lib,
+  include_directories : inc,
+  dependencies : m_dep)
+meson.override_dependency('gentrack', gentrack_dep)
+
+# For the unit tests: the same objects, with the internal headers visible.
+gentrack_internal_dep = declare_dependency(
+  link_with : gentrack_internal,
+  include_directories : [inc, include_directories('.')],
+  dependencies : m_dep)
+
+pkg = import('pkgconfig')
+pkg.generate(gentrack_lib,
+  name : 'gentrack',
+  description : 'GenTrack3 online multi-object tracking, no heap',
+  libraries_private : m_dep)

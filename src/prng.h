@@ -1,0 +1,39 @@
+/* Per-tracker PRNG: PCG32 (O'Neill, "PCG: A Family of Simple Fast
+ * Space-Efficient Statistically Good Algorithms", XSH-RR 64/32). The state
+ * lives in the tracker, so trackers never share a sequence. */
+#ifndef GENTRACK_PRNG_H
+#define GENTRACK_PRNG_H
+
+#include <stdint.h>
+
+typedef struct gentrack_rng {
+    uint64_t state;
+    uint64_t inc; /* always odd */
+} gentrack_rng;
+
+/* Seeds a generator (the reference pcg32_srandom_r); the same (seed, stream)
+ * gives the same sequence on every platform. Different streams give
+ * independent sequences for one seed; as in the reference, the top bit of
+ * stream is ignored. r == NULL is tolerated: seeding does nothing, u32 and
+ * below return 0, and the float functions map a u32 of 0 as usual. */
+void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream);
+
+uint32_t gentrack_rng_u32(gentrack_rng *r);
+
+/* Unbiased integer in [0, n); returns 0 when n == 0. */
+uint32_t gentrack_rng_below(gentrack_rng *r, uint32_t n);
+
+/* Float in [0, 1): the top 24 bits, so every value is exact in float32.
+ * unit, uniform and symmetric consume exactly one u32 per call whatever the
+ * arguments, so later draws do not depend on them. */
+float gentrack_rng_unit(gentrack_rng *r);
+
+/* Float in [lo, hi). lo == hi returns lo; lo > hi is swapped; a non-finite
+ * bound returns the other bound if it is finite, otherwise 0. The result is
+ * clamped so it never reaches hi through rounding. */
+float gentrack_rng_uniform(gentrack_rng *r, float lo, float hi);
+
+/* Float in (-a, a), the perturbation U of eq.1; a <= 0 or non-finite gives 0. */
+float gentrack_rng_symmetric(gentrack_rng *r, float a);
+
+#endif

@@ -1,0 +1,67 @@
+#include "gentrack/gentrack.h"
+
+#define GENTRACK_STR2(x) #x
+#define GENTRACK_STR(x) GENTRACK_STR2(x)
+
+const char *gentrack_version(void)
+{
+    return GENTRACK_STR(GENTRACK_VERSION_MAJOR) "." GENTRACK_STR(GENTRACK_VERSION_MINOR) "." GENTRACK_STR(
+        GENTRACK_VERSION_PATCH);
+}
+
+uint32_t gentrack_version_number(void)
+{
+    return GENTRACK_VERSION_NUMBER;
+}
+
+const char *gentrack_strerror(gentrack_status status)
+{
+    switch (status) {
+    case GENTRACK_OK: return "success";
+    case GENTRACK_ERR_NULL: return "a required pointer argument is NULL";
+    case GENTRACK_ERR_MEM_TOO_SMALL: return "arena is smaller than gentrack_mem_size()";
+    case GENTRACK_ERR_MEM_MISALIGNED: return "arena is not aligned to GENTRACK_ARENA_ALIGN";
+    case GENTRACK_ERR_OVERFLOW: return "arena size for this configuration overflows size_t";
+    case GENTRACK_ERR_CORRUPT: return "tracker memory was overwritten (invariant check failed)";
+    case GENTRACK_ERR_BAD_ARGUMENT: return "an argument is outside its documented range";
+    case GENTRACK_ERR_CFG_MAX_TARGETS: return "config: max_targets must be in [1, GENTRACK_MAX_TARGETS_LIMIT]";
+    case GENTRACK_ERR_CFG_MAX_DETECTIONS:
+        return "config: max_detections must be in [1, GENTRACK_MAX_DETECTIONS_LIMIT]";
+    case GENTRACK_ERR_CFG_PARTICLES: return "config: particles must be in [1, GENTRACK_PARTICLES_LIMIT]";
+    case GENTRACK_ERR_CFG_PSO_ITERATIONS:
+        return "config: pso_iterations must be at most GENTRACK_PSO_ITERATIONS_LIMIT";
+    case GENTRACK_ERR_CFG_HISTORY:
+        return "config: history_len must be in [2, GENTRACK_HISTORY_LIMIT] and regression_window in [1, history_len]";
+    case GENTRACK_ERR_CFG_DESCRIPTOR: return "config: descriptor_len must be at most GENTRACK_DESCRIPTOR_LIMIT";
+    case GENTRACK_ERR_CFG_IMAGE_SIZE:
+        return "config: image_width and image_height must be in [1, GENTRACK_IMAGE_LIMIT]";
+    case GENTRACK_ERR_CFG_GRID_CELL:
+        return "config: grid_cell must be in [1, image size] and the grid within GENTRACK_GRID_LABEL_LIMIT labels";
+    case GENTRACK_ERR_CFG_SOLVER_CAPACITY:
+        return "config: solver_capacity must be in [1, GENTRACK_SOLVER_LIMIT]";
+    case GENTRACK_ERR_CFG_MAX_AGE: return "config: max_age must be in [1, GENTRACK_MAX_AGE_LIMIT]";
+    case GENTRACK_ERR_CFG_CONFIRM_HITS: return "config: confirm_hits must be in [1, max_age]";
+    case GENTRACK_ERR_CFG_MAX_COAST: return "config: max_coast must be in [1, GENTRACK_MAX_AGE_LIMIT]";
+    case GENTRACK_ERR_CFG_SAMPLING:
+        return "config: eq.1 needs eps_x, eps_v, umax_x, umax_v, vmax >= 0 and lambda_x + lambda_v = 1";
+    case GENTRACK_ERR_CFG_PSO_WEIGHTS: return "config: eq.2 needs sigma_h, sigma_p, sigma_i >= 0 summing to 1";
+    case GENTRACK_ERR_CFG_FITNESS_WEIGHTS:
+        return "config: eq.3 needs lambda_s, lambda_m >= 0 summing to 1 and motion_norm > 0";
+    case GENTRACK_ERR_CFG_SOCIAL: return "config: eq.4 needs xi_p, xi_v >= 0 summing to 1 and nei_radius > 0";
+    case GENTRACK_ERR_CFG_PSO_COEFFS: return "config: PSO needs pso_c1, pso_c2 >= 0 with pso_c1 + pso_c2 > 4";
+    case GENTRACK_ERR_CFG_COST_WEIGHTS:
+        return "config: eq.5 needs lambda_p, lambda_d, lambda_h >= 0 summing to 1";
+    case GENTRACK_ERR_CFG_MOTION_COST:
+        return "config: eq.6 needs sigma_u, sigma_d >= 0 summing to 1 and iou_height_weight in [0, 1]";
+    case GENTRACK_ERR_CFG_COST_CEILING: return "config: cost_ceiling must be in (0, 1]";
+    case GENTRACK_ERR_CFG_WEAK_UPDATE:
+        return "config: eq.7-9 need rho_re, sigma_g, entrance_penalty in [0, 1], eta > 1, delta_d in [-1, 1], tau_v >= 0";
+    case GENTRACK_ERR_CFG_GRID_INFLATE: return "config: eq.11 needs grid_inflate in [0, 4]";
+    case GENTRACK_ERR_CFG_MASK_RADIUS: return "config: eq.12 needs lambda_D > 1";
+    case GENTRACK_ERR_CFG_LIFECYCLE: return "config: birth_confidence and report_penalty must be in [0, 1]";
+    case GENTRACK_ERR_CFG_ENTRANCES:
+        return "config: n_entrances must be at most GENTRACK_MAX_ENTRANCES with finite, non-negative areas";
+    case GENTRACK_STATUS_COUNT_: break;
+    }
+    return "unknown gentrack status code";
+}

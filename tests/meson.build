@@ -1,0 +1,56 @@
+cmocka_dep = dependency('cmocka', required : get_option('tests'))
+if not cmocka_dep.found()
+  subdir_done()
+endif
+
+# One cmocka program per module. They link the internal objects so they can
+# test internal functions directly.
+unit_tests = {
+  'arena' : files('test_arena.c'),
+  'prng' : files('test_prng.c'),
+  'geometry' : files('test_geometry.c'),
+  'assign' : files('test_assign.c'),
+  'grid' : files('test_grid.c'),
+  'config' : files('test_config.c'),
+  'tracker' : files('test_tracker.c'),
+}
+
+test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]
+foreach name, src : unit_tests
+  exe = executable('test_' + name, src,
+    dependencies : [gentrack_internal_dep, cmocka_dep],
+    c_args : test_c_args)
+  test(name, exe, suite : 'unit', timeout : 300)
+endforeach
+
+# Every public header compiles on its own, as C99 and as C++.
+header_c = executable('test_header_c', 'header_only.c',
+  dependencies : gentrack_dep)
+test('header-c99', header_c, suite : 'headers')
+if add_languages('cpp', required : false, native : false)
+  header_cpp = executable('test_header_cpp', 'header_only.cpp',
+    dependencies : gentrack_dep, override_options : ['cpp_std=c++11'])
+  test('header-c++', header_cpp, suite : 'headers')
+endif
+
+# The libraries must not reference any heap or stdio symbol.
+nm = find_program('nm', required : false)
+if nm.found()
+  test('symbols-static', find_program('check_symbols.sh'),
+    args : [nm.full_path(), gentrack_lib.get_static_lib()],
+    suite : 'symbols')
+  test('symbols-shared', find_program('check_symbols.sh'),
+    args : [nm.full_path(), gentrack_lib.get_shared_lib()],
+    suite : 'symbols')
+endif
+
+valgrind = find_program('valgrind', required : false)
+if valgrind.found()
+  add_test_setup('valgrind',
+    exe_wrapper : [valgrind, '--tool=memcheck', '--leak-check=full', '--show-leak-kinds=all',
+                   '--errors-for-leak-kinds=all', '--track-origins=yes', '--error-exitcode=42',
+                   '--quiet'],
+    timeout_multiplier : 10,
+    # the symbol checks are shell scripts, not our code
+    exclude_suites : ['symbols'])
+endif

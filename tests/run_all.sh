@@ -1,0 +1,84 @@
+#!/bin/sh
+# The whole test job: what README calls "run the tests" and what CI runs.
+#   1. release build: unit, scenario, header and symbol tests, then all of
+#      them again under valgrind (memcheck, leaks are errors);
+#   2. debug build: the same suite with arena guard bytes compiled in;
+#   3. ASan + UBSan build: the same suite;
+#   4. the library alone for Cortex-M7 (arm-none-eabi, newlib): built, its
+#      heap/stdio symbol check, and its code and data size.
+# Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
+# on the first failure; the last line counts the tests.
+set -eu
+cd "$(dirname "$0")/.."
+root=${GENTRACK_BUILD_ROOT:-build-tests}
+mkdir -p "$root"
+passed=0 failed=0 skipped=0
+
+count() { # meson test's summary of the run just finished
+    log=$1/meson-logs/testlog${2:+-$2}.txt
+    ok=$(sed -n 's/^Ok: *\([0-9]*\).*/\1/p' "$log" | tail -n 1)
+    fl=$(sed -n 's/^Fail: *\([0-9]*\).*/\1/p' "$log" | tail -n 1)
+    sk=$(sed -n 's/^Skipped: *\([0-9]*\).*/\1/p' "$log" | tail -n 1)
+    passed=$((passed + ${ok:-0})); failed=$((failed + ${fl:-0})); skipped=$((skipped + ${sk:-0}))
+}
+
+step() { printf '\n==== %s ====\n' "$*"; }
+
+run_suite() { # dir [setup]
+    if [ -n "${2:-}" ]; then
+        meson test -C "$1" --print-errorlogs --setup="$2" || { count "$1" "$2"; summary; exit 1; }
+        count "$1" "$2"
+    else
+        meson test -C "$1" --print-errorlogs || { count "$1"; summary; exit 1; }
+        count "$1"
+    fi
+}
+
+summary() { printf '\ngentrack tests: %d passed, %d failed, %d skipped\n' "$passed" "$failed" "$skipped"; }
+
+setup() { # dir options...
+    d=$1; shift
+    if [ -d "$d/meson-private" ]; then meson setup --reconfigure "$d" "$@" >/dev/null
+    else meson setup "$d" "$@" >/dev/null; fi
+}
+
+step "release build"
+setup "$root/release" -Dbuildtype=release -Dtests=enabled
+ninja -C "$root/release"
+run_suite "$root/release"
+
+step "release build under valgrind"
+run_suite "$root/release" valgrind
+
+step "debug build (arena guards on)"
+setup "$root/debug" -Dbuildtype=debug -Dtests=enabled
+ninja -C "$root/debug"
+run_suite "$root/debug"
+
+step "ASan + UBSan build"
+setup "$root/asan" -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined -Db_lundef=false
+ninja -C "$root/asan"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    run_suite "$root/asan"
+
+step "Cortex-M7 library (arm-none-eabi)"
+if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
+    setup "$root/arm" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
+        -Dtools=disabled -Dexamples=disabled -Dbuildtype=minsize
+    ninja -C "$root/arm"
+    if sh tests/check_symbols.sh arm-none-eabi-nm "$root/arm/src/libgentrack.a"; then
+        passed=$((passed + 1))
+    else
+        failed=$((failed + 1)); summary; exit 1
+    fi
+    echo "code and data size of the Cortex-M7 library (bytes):"
+    arm-none-eabi-size -t "$root/arm/src/libgentrack.a" | tail -n 1
+    echo "largest stack frames (bytes):"
+    cat "$root"/arm/src/*.p/*.su 2>/dev/null | sort -t"$(printf '\t')" -k2 -n -r | head -n 5 || true
+else
+    echo "arm-none-eabi-gcc not installed: skipping (run .ci/install-deps.sh)"
+    skipped=$((skipped + 1))
+fi
+
+summary
+[ "$failed" -eq 0 ]

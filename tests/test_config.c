@@ -1,0 +1,190 @@
+/* Configuration defaults and validation: each problem has its own code. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "gentrack/gentrack.h"
+
+static gentrack_config base(void)
+{
+    gentrack_config c;
+    gentrack_config_default(&c);
+    return c;
+}
+
+static void test_defaults_valid(void **state)
+{
+    gentrack_config c = base();
+    (void)state;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    assert_true(gentrack_mem_size(&c) > 0);
+    gentrack_config_default(NULL); /* defined: does nothing */
+    assert_int_equal(gentrack_config_validate(NULL), GENTRACK_ERR_NULL);
+    assert_int_equal(gentrack_mem_size(NULL), 0);
+}
+
+/* The defaults' weight groups sum to one, as the paper requires. */
+static void test_defaults_sum_to_one(void **state)
+{
+    gentrack_config c = base();
+    (void)state;
+    assert_float_equal(c.lambda_x + c.lambda_v, 1.0f, 1e-6f);
+    assert_float_equal(c.sigma_h + c.sigma_p + c.sigma_i, 1.0f, 1e-6f);
+    assert_float_equal(c.lambda_s + c.lambda_m, 1.0f, 1e-6f);
+    assert_float_equal(c.xi_p + c.xi_v, 1.0f, 1e-6f);
+    assert_float_equal(c.lambda_p + c.lambda_d + c.lambda_h, 1.0f, 1e-6f);
+    assert_float_equal(c.sigma_u + c.sigma_d, 1.0f, 1e-6f);
+    assert_true(c.pso_c1 + c.pso_c2 > 4.0f);
+    assert_true(c.eta > 1.0f);
+    assert_true(c.lambda_D > 1.0f);
+}
+
+#define EXPECT(field, value, code)                                                   \
+    do {                                                                             \
+        gentrack_config c_ = base();                                                 \
+        c_.field = value;                                                            \
+        assert_int_equal(gentrack_config_validate(&c_), code);                       \
+        assert_int_equal(gentrack_mem_size(&c_), 0);                                 \
+    } while (0)
+
+static void test_capacities(void **state)
+{
+    (void)state;
+    EXPECT(max_targets, 0, GENTRACK_ERR_CFG_MAX_TARGETS);
+    EXPECT(max_targets, GENTRACK_MAX_TARGETS_LIMIT + 1, GENTRACK_ERR_CFG_MAX_TARGETS);
+    EXPECT(max_targets, UINT32_MAX, GENTRACK_ERR_CFG_MAX_TARGETS);
+    EXPECT(max_detections, 0, GENTRACK_ERR_CFG_MAX_DETECTIONS);
+    EXPECT(max_detections, UINT32_MAX, GENTRACK_ERR_CFG_MAX_DETECTIONS);
+    EXPECT(particles, 0, GENTRACK_ERR_CFG_PARTICLES);
+    EXPECT(particles, GENTRACK_PARTICLES_LIMIT + 1, GENTRACK_ERR_CFG_PARTICLES);
+    EXPECT(pso_iterations, GENTRACK_PSO_ITERATIONS_LIMIT + 1, GENTRACK_ERR_CFG_PSO_ITERATIONS);
+    EXPECT(history_len, 1, GENTRACK_ERR_CFG_HISTORY);
+    EXPECT(history_len, GENTRACK_HISTORY_LIMIT + 1, GENTRACK_ERR_CFG_HISTORY);
+    EXPECT(regression_window, 0, GENTRACK_ERR_CFG_HISTORY);
+    EXPECT(regression_window, 17, GENTRACK_ERR_CFG_HISTORY); /* > history_len 16 */
+    EXPECT(descriptor_len, GENTRACK_DESCRIPTOR_LIMIT + 1, GENTRACK_ERR_CFG_DESCRIPTOR);
+    EXPECT(image_width, 0, GENTRACK_ERR_CFG_IMAGE_SIZE);
+    EXPECT(image_height, GENTRACK_IMAGE_LIMIT + 1, GENTRACK_ERR_CFG_IMAGE_SIZE);
+    EXPECT(grid_cell, 0, GENTRACK_ERR_CFG_GRID_CELL);
+    EXPECT(grid_cell, 1081, GENTRACK_ERR_CFG_GRID_CELL); /* larger than the image */
+    EXPECT(grid_cell, 1, GENTRACK_ERR_CFG_GRID_CELL);    /* 1920x1080 cells: too many labels */
+    EXPECT(solver_capacity, 0, GENTRACK_ERR_CFG_SOLVER_CAPACITY);
+    EXPECT(solver_capacity, GENTRACK_SOLVER_LIMIT + 1, GENTRACK_ERR_CFG_SOLVER_CAPACITY);
+    EXPECT(max_age, 0, GENTRACK_ERR_CFG_MAX_AGE);
+    EXPECT(max_age, GENTRACK_MAX_AGE_LIMIT + 1, GENTRACK_ERR_CFG_MAX_AGE);
+    EXPECT(confirm_hits, 0, GENTRACK_ERR_CFG_CONFIRM_HITS);
+    EXPECT(confirm_hits, 31, GENTRACK_ERR_CFG_CONFIRM_HITS); /* > max_age 30 */
+    EXPECT(max_coast, 0, GENTRACK_ERR_CFG_MAX_COAST);
+    EXPECT(max_coast, GENTRACK_MAX_AGE_LIMIT + 1, GENTRACK_ERR_CFG_MAX_COAST);
+}
+
+static void test_weights(void **state)
+{
+    (void)state;
+    EXPECT(eps_x, -0.1f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(eps_v, NAN, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(vmax, INFINITY, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(lambda_x, 0.9f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(sigma_h, 0.9f, GENTRACK_ERR_CFG_PSO_WEIGHTS);
+    EXPECT(sigma_i, -0.2f, GENTRACK_ERR_CFG_PSO_WEIGHTS);
+    EXPECT(lambda_s, NAN, GENTRACK_ERR_CFG_FITNESS_WEIGHTS);
+    EXPECT(motion_norm, 0.0f, GENTRACK_ERR_CFG_FITNESS_WEIGHTS);
+    EXPECT(xi_p, 0.2f, GENTRACK_ERR_CFG_SOCIAL);
+    EXPECT(nei_radius, -1.0f, GENTRACK_ERR_CFG_SOCIAL);
+    EXPECT(pso_c1, 1.0f, GENTRACK_ERR_CFG_PSO_COEFFS); /* 1 + 2.05 <= 4 */
+    EXPECT(pso_c2, NAN, GENTRACK_ERR_CFG_PSO_COEFFS);
+    EXPECT(lambda_p, 0.5f, GENTRACK_ERR_CFG_COST_WEIGHTS);
+    EXPECT(lambda_h, INFINITY, GENTRACK_ERR_CFG_COST_WEIGHTS);
+    EXPECT(sigma_u, 0.2f, GENTRACK_ERR_CFG_MOTION_COST);
+    EXPECT(iou_height_weight, 1.5f, GENTRACK_ERR_CFG_MOTION_COST);
+    EXPECT(cost_ceiling, 0.0f, GENTRACK_ERR_CFG_COST_CEILING);
+    EXPECT(cost_ceiling, 1.01f, GENTRACK_ERR_CFG_COST_CEILING);
+    EXPECT(cost_ceiling, NAN, GENTRACK_ERR_CFG_COST_CEILING);
+    EXPECT(rho_re, 2.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(eta, 1.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(delta_d, -1.5f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(sigma_g, NAN, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(tau_v, -1.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(entrance_penalty, -0.5f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(grid_inflate, -0.1f, GENTRACK_ERR_CFG_GRID_INFLATE);
+    EXPECT(grid_inflate, 5.0f, GENTRACK_ERR_CFG_GRID_INFLATE);
+    EXPECT(lambda_D, 1.0f, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(lambda_D, INFINITY, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(birth_confidence, 1.5f, GENTRACK_ERR_CFG_LIFECYCLE);
+    EXPECT(report_penalty, NAN, GENTRACK_ERR_CFG_LIFECYCLE);
+    EXPECT(n_entrances, GENTRACK_MAX_ENTRANCES + 1, GENTRACK_ERR_CFG_ENTRANCES);
+}
+
+static void test_entrances(void **state)
+{
+    gentrack_config c = base();
+    (void)state;
+    c.n_entrances = 1;
+    c.entrances[0].x = 0;
+    c.entrances[0].y = 0;
+    c.entrances[0].w = 100;
+    c.entrances[0].h = 1080;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    c.entrances[0].w = NAN;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_ENTRANCES);
+    c.entrances[0].w = -1;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_ENTRANCES);
+    /* unused slots are not looked at */
+    c.n_entrances = 0;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+}
+
+/* Weights given as decimal fractions still sum to one in float. */
+static void test_sum_tolerance(void **state)
+{
+    gentrack_config c = base();
+    (void)state;
+    c.lambda_p = 0.7f;
+    c.lambda_d = 0.2f;
+    c.lambda_h = 0.1f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    c.lambda_h = 0.10005f; /* within 1e-4 */
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    c.lambda_h = 0.102f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_COST_WEIGHTS);
+}
+
+static void test_strerror(void **state)
+{
+    int s;
+    (void)state;
+    for (s = 0; s < GENTRACK_STATUS_COUNT_; s++) {
+        const char *msg = gentrack_strerror((gentrack_status)s);
+        assert_non_null(msg);
+        assert_true(strlen(msg) > 5);
+        assert_string_not_equal(msg, "unknown gentrack status code");
+    }
+    assert_string_equal(gentrack_strerror(GENTRACK_STATUS_COUNT_), "unknown gentrack status code");
+    assert_string_equal(gentrack_strerror((gentrack_status)-1), "unknown gentrack status code");
+    assert_string_equal(gentrack_strerror((gentrack_status)9999), "unknown gentrack status code");
+}
+
+static void test_version(void **state)
+{
+    (void)state;
+    /* the header, the library and meson.build agree on the version */
+    assert_string_equal(gentrack_version(), GENTRACK_EXPECTED_VERSION);
+    assert_int_equal(gentrack_version_number(), GENTRACK_VERSION_NUMBER);
+    assert_int_equal(GENTRACK_VERSION_NUMBER, 0x000100);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_valid),   cmocka_unit_test(test_defaults_sum_to_one),
+        cmocka_unit_test(test_capacities),       cmocka_unit_test(test_weights),
+        cmocka_unit_test(test_entrances),        cmocka_unit_test(test_sum_tolerance),
+        cmocka_unit_test(test_strerror),         cmocka_unit_test(test_version),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

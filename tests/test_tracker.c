@@ -1,0 +1,327 @@
+/* Tracker placement: size/placement agreement, bad arenas, the invariant
+ * checker, reset, and the compile-time size bound. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "gentrack/gentrack.h"
+#include "tracker.h"
+
+#define SENTINEL 64u
+
+/* An 8-aligned buffer of n bytes with SENTINEL pattern bytes after it. */
+static uint8_t *arena_with_sentinel(size_t n)
+{
+    uint8_t *p = malloc(n + SENTINEL);
+    assert_non_null(p);
+    memset(p, 0x5c, n + SENTINEL);
+    return p;
+}
+
+static void assert_sentinel(const uint8_t *p, size_t n)
+{
+    size_t i;
+    for (i = 0; i < SENTINEL; i++)
+        assert_int_equal(p[n + i], 0x5c);
+}
+
+static gentrack_config small_config(void)
+{
+    gentrack_config c;
+    gentrack_config_default(&c);
+    c.max_targets = 16;
+    c.max_detections = 32;
+    c.image_width = 640;
+    c.image_height = 480;
+    c.solver_capacity = 32;
+    return c;
+}
+
+static void test_init_ok(void **state)
+{
+    gentrack_config c = small_config();
+    gentrack_tracker *trk = (gentrack_tracker *)1;
+    gentrack_diagnostics d;
+    size_t need = gentrack_mem_size(&c);
+    uint8_t *mem = arena_with_sentinel(need);
+    (void)state;
+
+    assert_true(need > sizeof(gentrack_tracker));
+    assert_int_equal(gentrack_init(&trk, &c, mem, need), GENTRACK_OK);
+    assert_ptr_equal(trk, mem);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    assert_int_equal(gentrack_get_diagnostics(trk, &d), GENTRACK_OK);
+    assert_int_equal(d.arena_bytes, need);
+    assert_int_equal(d.guard_bytes, GENTRACK_GUARD_BYTES);
+    assert_true(d.sub_objects >= 3);
+    assert_memory_equal(gentrack_get_config(trk), &c, sizeof(c));
+    assert_sentinel(mem, need);
+    assert_int_equal(gentrack_reset(trk), GENTRACK_OK);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    assert_sentinel(mem, need);
+    free(mem);
+}
+
+static void test_init_bad_arguments(void **state)
+{
+    gentrack_config c = small_config();
+    gentrack_tracker *trk = (gentrack_tracker *)1;
+    size_t need = gentrack_mem_size(&c);
+    uint8_t *mem = arena_with_sentinel(need + 8);
+    uint8_t *copy = malloc(need + 8);
+    (void)state;
+
+    assert_non_null(copy);
+    memcpy(copy, mem, need + 8);
+    assert_int_equal(gentrack_init(NULL, &c, mem, need), GENTRACK_ERR_NULL);
+    assert_int_equal(gentrack_init(&trk, NULL, mem, need), GENTRACK_ERR_NULL);
+    assert_null(trk);
+    trk = (gentrack_tracker *)1;
+    assert_int_equal(gentrack_init(&trk, &c, NULL, need), GENTRACK_ERR_NULL);
+    assert_null(trk);
+    assert_int_equal(gentrack_init(&trk, &c, mem, need - 1), GENTRACK_ERR_MEM_TOO_SMALL);
+    assert_int_equal(gentrack_init(&trk, &c, mem, 0), GENTRACK_ERR_MEM_TOO_SMALL);
+    assert_int_equal(gentrack_init(&trk, &c, mem + 1, need), GENTRACK_ERR_MEM_MISALIGNED);
+    assert_int_equal(gentrack_init(&trk, &c, mem + 4, need), GENTRACK_ERR_MEM_MISALIGNED);
+    c.max_targets = 0;
+    assert_int_equal(gentrack_init(&trk, &c, mem, need), GENTRACK_ERR_CFG_MAX_TARGETS);
+    assert_null(trk);
+    /* a failed init leaves the arena untouched */
+    assert_memory_equal(mem, copy, need + 8);
+    free(copy);
+    free(mem);
+}
+
+static void test_null_tracker(void **state)
+{
+    gentrack_diagnostics d;
+    (void)state;
+    assert_int_equal(gentrack_check(NULL), GENTRACK_ERR_NULL);
+    assert_int_equal(gentrack_reset(NULL), GENTRACK_ERR_NULL);
+    assert_null(gentrack_get_config(NULL));
+    assert_int_equal(gentrack_get_diagnostics(NULL, &d), GENTRACK_ERR_NULL);
+}
+
+static void test_check_detects_corruption(void **state)
+{
+    gentrack_config c = small_config();
+    gentrack_tracker *trk;
+    gentrack_diagnostics d;
+    size_t need = gentrack_mem_size(&c);
+    uint8_t *mem = arena_with_sentinel(need);
+    (void)state;
+
+    assert_int_equal(gentrack_init(&trk, &c, mem, need), GENTRACK_OK);
+    assert_int_equal(gentrack_get_diagnostics(trk, NULL), GENTRACK_ERR_NULL);
+    /* a clobbered magic number */
+    trk->magic ^= 1u;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    assert_int_equal(gentrack_reset(trk), GENTRACK_ERR_CORRUPT);
+    assert_int_equal(gentrack_get_diagnostics(trk, &d), GENTRACK_ERR_CORRUPT);
+    trk->magic ^= 1u;
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    /* a clobbered size or pointer */
+    trk->arena_size += 8;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->arena_size -= 8;
+    trk->grid.bits += 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->grid.bits -= 1;
+    trk->cfg.max_targets = 0;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->cfg.max_targets = c.max_targets;
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+#if GENTRACK_GUARD_BYTES > 0
+    /* one byte written past the occupancy bitset is caught by its guard */
+    {
+        size_t words = (size_t)trk->grid.rows * trk->grid.words_per_row;
+        uint8_t *end = (uint8_t *)(trk->grid.bits + words);
+        uint8_t keep = end[0];
+        end[0] ^= 0xff;
+        assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+        end[0] = keep;
+        assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    }
+#endif
+    free(mem);
+}
+
+/* A copied arena is not a tracker: the self pointer no longer matches. */
+static void test_moved_arena_rejected(void **state)
+{
+    gentrack_config c = small_config();
+    gentrack_tracker *trk;
+    size_t need = gentrack_mem_size(&c);
+    uint8_t *a = arena_with_sentinel(need), *b = arena_with_sentinel(need);
+    (void)state;
+    assert_int_equal(gentrack_init(&trk, &c, a, need), GENTRACK_OK);
+    memcpy(b, a, need);
+    assert_int_equal(gentrack_check((gentrack_tracker *)b), GENTRACK_ERR_CORRUPT);
+    free(a);
+    free(b);
+}
+
+static void test_two_trackers_independent(void **state)
+{
+    gentrack_config c1 = small_config(), c2 = small_config();
+    gentrack_tracker *t1, *t2;
+    size_t n1, n2;
+    uint8_t *m1, *m2;
+    (void)state;
+    c2.max_targets = 24;
+    c2.seed = 7;
+    n1 = gentrack_mem_size(&c1);
+    n2 = gentrack_mem_size(&c2);
+    m1 = arena_with_sentinel(n1);
+    m2 = arena_with_sentinel(n2);
+    assert_int_equal(gentrack_init(&t1, &c1, m1, n1), GENTRACK_OK);
+    assert_int_equal(gentrack_init(&t2, &c2, m2, n2), GENTRACK_OK);
+    assert_int_equal(gentrack_get_config(t1)->max_targets, 16);
+    assert_int_equal(gentrack_get_config(t2)->max_targets, 24);
+    assert_true(t1->rng.state != t2->rng.state);
+    assert_int_equal(gentrack_check(t1), GENTRACK_OK);
+    assert_int_equal(gentrack_check(t2), GENTRACK_OK);
+    assert_sentinel(m1, n1);
+    assert_sentinel(m2, n2);
+    free(m1);
+    free(m2);
+}
+
+/* Reset brings the PRNG back to its seeded state. */
+static void test_reset_reseeds(void **state)
+{
+    gentrack_config c = small_config();
+    gentrack_tracker *trk;
+    gentrack_rng fresh;
+    size_t need = gentrack_mem_size(&c);
+    uint8_t *mem = arena_with_sentinel(need);
+    (void)state;
+    assert_int_equal(gentrack_init(&trk, &c, mem, need), GENTRACK_OK);
+    fresh = trk->rng;
+    (void)gentrack_rng_u32(&trk->rng);
+    assert_true(memcmp(&fresh, &trk->rng, sizeof(fresh)) != 0);
+    assert_int_equal(gentrack_reset(trk), GENTRACK_OK);
+    assert_memory_equal(&fresh, &trk->rng, sizeof(fresh));
+    free(mem);
+}
+
+static uint64_t splitmix(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+static uint32_t pick(uint64_t *s, uint32_t lo, uint32_t hi)
+{
+    return lo + (uint32_t)(splitmix(s) % (uint64_t)(hi - lo + 1u));
+}
+
+/* GENTRACK_MEM_SIZE_BOUND is never below the real size, and the size grows
+ * with every capacity. */
+static void test_size_bound_and_monotone(void **state)
+{
+    uint64_t seed = 12345;
+    int i;
+    (void)state;
+    for (i = 0; i < 2000; i++) {
+        gentrack_config c;
+        size_t need, bound;
+        gentrack_config_default(&c);
+        c.max_targets = pick(&seed, 1, 512);
+        c.max_detections = pick(&seed, 1, 1024);
+        c.particles = pick(&seed, 1, 64);
+        c.history_len = pick(&seed, 2, 64);
+        c.regression_window = pick(&seed, 1, c.history_len);
+        c.descriptor_len = pick(&seed, 0, 1) ? pick(&seed, 1, 512) : 0;
+        c.image_width = pick(&seed, 16, 4096);
+        c.image_height = pick(&seed, 16, 4096);
+        c.grid_cell = pick(&seed, 4, 16);
+        c.solver_capacity = pick(&seed, 1, 512);
+        if (gentrack_config_validate(&c) != GENTRACK_OK)
+            continue; /* grids too large for 16-bit labels */
+        need = gentrack_mem_size(&c);
+        assert_true(need > 0);
+        bound = GENTRACK_MEM_SIZE_BOUND(c.max_targets, c.max_detections, c.particles, c.history_len,
+                                        c.descriptor_len, c.image_width, c.image_height, c.grid_cell,
+                                        c.solver_capacity);
+        assert_true(bound >= need);
+        c.max_targets++;
+        if (c.max_targets <= GENTRACK_MAX_TARGETS_LIMIT)
+            assert_true(gentrack_mem_size(&c) >= need);
+        c.max_targets--;
+        c.solver_capacity = c.solver_capacity < GENTRACK_SOLVER_LIMIT ? c.solver_capacity + 1 : c.solver_capacity;
+        assert_true(gentrack_mem_size(&c) >= need);
+    }
+}
+
+/* The bound is a constant expression a static array can use. */
+static uint64_t static_arena[GENTRACK_MEM_SIZE_BOUND(8, 16, 8, 8, 0, 320, 240, 8, 16) / 8];
+
+static void test_static_arena(void **state)
+{
+    gentrack_config c;
+    gentrack_tracker *trk;
+    (void)state;
+    gentrack_config_default(&c);
+    c.max_targets = 8;
+    c.max_detections = 16;
+    c.particles = 8;
+    c.history_len = 8;
+    c.regression_window = 4;
+    c.image_width = 320;
+    c.image_height = 240;
+    c.grid_cell = 8;
+    c.solver_capacity = 16;
+    assert_int_equal(gentrack_init(&trk, &c, static_arena, sizeof(static_arena)), GENTRACK_OK);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+}
+
+/* The largest legal capacities give a size, not a wrapped-around small one. */
+static void test_absurd_capacities(void **state)
+{
+    gentrack_config c;
+    size_t need;
+    (void)state;
+    gentrack_config_default(&c);
+    c.max_targets = GENTRACK_MAX_TARGETS_LIMIT;
+    c.max_detections = GENTRACK_MAX_DETECTIONS_LIMIT;
+    c.particles = GENTRACK_PARTICLES_LIMIT;
+    c.history_len = GENTRACK_HISTORY_LIMIT;
+    c.descriptor_len = GENTRACK_DESCRIPTOR_LIMIT;
+    c.solver_capacity = GENTRACK_SOLVER_LIMIT;
+    need = gentrack_mem_size(&c);
+    if (sizeof(size_t) >= 8) {
+        assert_true(need >= (size_t)GENTRACK_SOLVER_LIMIT * 8u);
+    } else {
+        /* on 32-bit hosts this either fits or is refused as overflow */
+        gentrack_tracker *trk;
+        uint64_t small[64];
+        if (need == 0)
+            assert_int_equal(gentrack_init(&trk, &c, small, sizeof(small)), GENTRACK_ERR_OVERFLOW);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_ok),
+        cmocka_unit_test(test_init_bad_arguments),
+        cmocka_unit_test(test_null_tracker),
+        cmocka_unit_test(test_check_detects_corruption),
+        cmocka_unit_test(test_moved_arena_rejected),
+        cmocka_unit_test(test_two_trackers_independent),
+        cmocka_unit_test(test_reset_reseeds),
+        cmocka_unit_test(test_size_bound_and_monotone),
+        cmocka_unit_test(test_static_arena),
+        cmocka_unit_test(test_absurd_capacities),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

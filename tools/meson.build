@@ -1,0 +1,1 @@
+# Programs for people (demo, simulator, benchmark, evaluation) live here.
