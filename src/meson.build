@@ -1,12 +1,19 @@
 gentrack_sources = files(
   'arena.c',
   'assign.c',
+  'associate.c',
   'config.c',
+  'cost.c',
+  'detections.c',
   'geometry.c',
   'grid.c',
   'prng.c',
+  'pso.c',
+  'sample.c',
   'status.c',
   'tracker.c',
+  'update.c',
+  'velocity.c',
 )
 
 gentrack_c_args = []

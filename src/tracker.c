@@ -6,41 +6,118 @@
 #include <string.h>
 
 #include "assign.h"
+#include "cost.h"
+#include "detections.h"
+#include "pso.h"
+#include "sample.h"
+#include "update.h"
+
+/* Events one frame can produce: each live track is at most lost or
+ * recovered, confirmed and removed, and each birth adds born (+ confirmed). */
+static uint32_t event_capacity(const gentrack_config *cfg)
+{
+    return 5u * cfg->max_targets;
+}
 
 /*
- * The one routine that knows what the arena holds. In SIZE mode trk is NULL
- * and only the byte count is produced; in PLACE mode it fills the pointers;
- * in CHECK mode it recomputes them into a scratch copy and verifies guards.
- * The tracker header is always first, at the start of the arena.
+ * The one routine that knows what the arena holds. In SIZE mode trk points
+ * to a scratch header whose pointers stay NULL and only the byte count is
+ * produced; in PLACE mode it fills the pointers; in CHECK mode it recomputes
+ * them into a scratch copy and verifies guards. The tracker header is always
+ * first, at the start of the arena. Sub-objects that only appearance needs
+ * take no space when descriptor_len is 0.
  */
 static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentrack_tracker *trk)
 {
-    gentrack_tracker *self = GENTRACK_TAKE(l, gentrack_tracker, 1);
-    gentrack_grid scratch_grid;
-    gentrack_grid *grid = trk ? &trk->grid : &scratch_grid;
-    uint32_t side = cfg->solver_capacity;
-    size_t ws_size = gentrack_assign_workspace_size(side, side);
-    void *ws;
+    const size_t T = cfg->max_targets, D = cfg->max_detections, S = cfg->particles;
+    const size_t H = cfg->history_len, A = cfg->descriptor_len, K = cfg->solver_capacity;
+    const size_t TS = T * S; /* limits keep this far from overflow */
+    gentrack_tracks *tr = &trk->tracks;
+    gentrack_particles *p = &trk->particles;
+    gentrack_dets *d = &trk->dets;
+    gentrack_assoc_scratch *as = &trk->assoc;
+    size_t ws_size = gentrack_assign_workspace_size((uint32_t)K, (uint32_t)K);
+    int k;
 
-    (void)self;
-    gentrack_grid_layout(l, grid, cfg->image_width, cfg->image_height, cfg->grid_cell);
+    (void)GENTRACK_TAKE(l, gentrack_tracker, 1);
+
+    tr->cap = (uint32_t)T;
+    tr->id = GENTRACK_TAKE(l, uint32_t, T);
+    tr->box = GENTRACK_TAKE(l, gentrack_box, T);
+    tr->prev = GENTRACK_TAKE(l, gentrack_box, T);
+    tr->pred = GENTRACK_TAKE(l, gentrack_box, T);
+    tr->vel = GENTRACK_TAKE(l, float, 4 * T);
+    tr->pen = GENTRACK_TAKE(l, float, T);
+    tr->age = GENTRACK_TAKE(l, float, T);
+    tr->conf = GENTRACK_TAKE(l, float, T);
+    tr->hits = GENTRACK_TAKE(l, uint32_t, T);
+    tr->unmatched = GENTRACK_TAKE(l, uint32_t, T);
+    tr->det = GENTRACK_TAKE(l, int32_t, T);
+    tr->cls = GENTRACK_TAKE(l, int32_t, T);
+    tr->kind = GENTRACK_TAKE(l, uint8_t, T);
+    tr->confirmed = GENTRACK_TAKE(l, uint8_t, T);
+    tr->cluster = GENTRACK_TAKE(l, uint32_t, T);
+    tr->hist = GENTRACK_TAKE(l, gentrack_box, T * H);
+    tr->hist_len = GENTRACK_TAKE(l, uint32_t, T);
+    tr->hist_head = GENTRACK_TAKE(l, uint32_t, T);
+    tr->gbest = GENTRACK_TAKE(l, gentrack_box, T);
+    tr->gbest_fit = GENTRACK_TAKE(l, float, T);
+    tr->ref_desc = A ? GENTRACK_TAKE(l, float, T * A) : NULL;
+    tr->has_ref = GENTRACK_TAKE(l, uint8_t, T);
+    tr->nei = GENTRACK_TAKE(l, uint32_t, T * GENTRACK_MAX_NEIGHBOURS);
+    tr->n_nei = GENTRACK_TAKE(l, uint8_t, T);
+
+    p->per_target = (uint32_t)S;
+    for (k = 0; k < 4; k++) {
+        p->x[k] = GENTRACK_TAKE(l, float, TS);
+        p->vx[k] = GENTRACK_TAKE(l, float, TS);
+        p->bx[k] = GENTRACK_TAKE(l, float, TS);
+        p->prev_x[k] = GENTRACK_TAKE(l, float, TS);
+    }
+    p->bfit = GENTRACK_TAKE(l, float, TS);
+    p->desc = A ? GENTRACK_TAKE(l, float, TS * A) : NULL;
+    p->prev_desc = A ? GENTRACK_TAKE(l, float, TS * A) : NULL;
+    trk->boxes = A ? GENTRACK_TAKE(l, gentrack_rect, TS > D ? TS : D) : NULL;
+
+    d->cap = (uint32_t)D;
+    d->box = GENTRACK_TAKE(l, gentrack_box, D);
+    d->conf = GENTRACK_TAKE(l, float, D);
+    d->cls = GENTRACK_TAKE(l, int32_t, D);
+    d->src = GENTRACK_TAKE(l, uint32_t, D);
+    d->track = GENTRACK_TAKE(l, int32_t, D);
+    d->desc = A ? GENTRACK_TAKE(l, float, D * A) : NULL;
+    d->has_desc = GENTRACK_TAKE(l, uint8_t, D);
+    trk->det_heap = GENTRACK_TAKE(l, uint32_t, D);
+
+    as->K = (uint32_t)K;
+    as->uf = GENTRACK_TAKE(l, uint32_t, T + D);
+    as->next = GENTRACK_TAKE(l, uint32_t, T + D);
+    as->head = GENTRACK_TAKE(l, uint32_t, T + D);
+    as->rows = GENTRACK_TAKE(l, uint32_t, K);
+    as->cols = GENTRACK_TAKE(l, uint32_t, K);
+    as->row_to_col = GENTRACK_TAKE(l, int32_t, K);
+    as->cost = GENTRACK_TAKE(l, float, K * K);
     if (ws_size == 0)
         l->overflow = 1;
-    ws = gentrack_layout_take(l, ws_size, 1);
-    if (trk) {
-        trk->assign_ws = ws;
-        trk->assign_ws_size = ws_size;
-    }
+    as->ws = gentrack_layout_take(l, ws_size, 1);
+    as->ws_size = ws_size;
+
+    gentrack_grid_layout(l, &trk->grid, cfg->image_width, cfg->image_height, cfg->grid_cell);
+    trk->remove = GENTRACK_TAKE(l, uint8_t, T);
+    trk->out_tracks = GENTRACK_TAKE(l, gentrack_track, T);
+    trk->event_cap = event_capacity(cfg);
+    trk->out_events = GENTRACK_TAKE(l, gentrack_event, trk->event_cap);
 }
 
 size_t gentrack_mem_size(const gentrack_config *cfg)
 {
     gentrack_layout l;
+    gentrack_tracker scratch;
 
     if (gentrack_config_validate(cfg) != GENTRACK_OK)
         return 0;
     gentrack_layout_begin(&l, GENTRACK_LAYOUT_SIZE, NULL, 0);
-    tracker_layout(&l, cfg, NULL);
+    tracker_layout(&l, cfg, &scratch);
     return gentrack_layout_end(&l);
 }
 
@@ -48,6 +125,11 @@ static void tracker_clear_state(gentrack_tracker *trk)
 {
     gentrack_rng_seed(&trk->rng, trk->cfg.seed, 0);
     gentrack_grid_clear(&trk->grid);
+    trk->tracks.n = 0;
+    trk->dets.n = 0;
+    trk->next_id = 1;
+    trk->frames = 0;
+    trk->last_frame = 0;
 }
 
 gentrack_status gentrack_init(gentrack_tracker **out, const gentrack_config *cfg, void *mem, size_t size)
@@ -126,9 +208,21 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
     tracker_layout(&l, &trk->cfg, &expect);
     if (l.overflow || l.corrupt || l.used != trk->arena_size || l.objects != trk->sub_objects)
         return GENTRACK_ERR_CORRUPT;
-    if (expect.grid.bits != trk->grid.bits || expect.grid.labels != trk->grid.labels ||
-        expect.grid.parent != trk->grid.parent || expect.assign_ws != trk->assign_ws ||
-        expect.assign_ws_size != trk->assign_ws_size)
+    /* every pointer must be where the layout puts it; the dynamic counts are
+     * copied over first so the comparison covers pointers only */
+    expect.tracks.n = trk->tracks.n;
+    expect.dets.n = trk->dets.n;
+    if (memcmp(&expect.tracks, &trk->tracks, sizeof(expect.tracks)) != 0 ||
+        memcmp(&expect.particles, &trk->particles, sizeof(expect.particles)) != 0 ||
+        memcmp(&expect.dets, &trk->dets, sizeof(expect.dets)) != 0 ||
+        memcmp(&expect.assoc, &trk->assoc, sizeof(expect.assoc)) != 0 ||
+        expect.grid.bits != trk->grid.bits || expect.grid.labels != trk->grid.labels ||
+        expect.grid.parent != trk->grid.parent || expect.det_heap != trk->det_heap ||
+        expect.remove != trk->remove || expect.boxes != trk->boxes ||
+        expect.out_tracks != trk->out_tracks || expect.out_events != trk->out_events ||
+        expect.event_cap != trk->event_cap)
+        return GENTRACK_ERR_CORRUPT;
+    if (trk->tracks.n > trk->tracks.cap || trk->dets.n > trk->dets.cap || trk->next_id == 0)
         return GENTRACK_ERR_CORRUPT;
     /* the grid's dimensions follow from the config */
     if (trk->grid.cell != trk->cfg.grid_cell ||
@@ -152,5 +246,228 @@ gentrack_status gentrack_get_diagnostics(const gentrack_tracker *trk, gentrack_d
     out->arena_bytes = trk->arena_size;
     out->guard_bytes = GENTRACK_GUARD_BYTES;
     out->sub_objects = trk->sub_objects;
+    return GENTRACK_OK;
+}
+
+gentrack_status gentrack_set_appearance(gentrack_tracker *trk, gentrack_describe_fn fn, void *user)
+{
+    if (!trk)
+        return GENTRACK_ERR_NULL;
+    if (trk->magic != GENTRACK_MAGIC)
+        return GENTRACK_ERR_CORRUPT;
+    if (fn && trk->cfg.descriptor_len == 0)
+        return GENTRACK_ERR_BAD_ARGUMENT;
+    trk->describe = fn;
+    trk->describe_user = fn ? user : NULL;
+    return GENTRACK_OK;
+}
+
+/* Calls the appearance callback for n boxes; clamps what it wrote to
+ * non-negative finite values. Returns 1 on success. */
+static int describe_boxes(gentrack_tracker *trk, uint32_t n, float *out, gentrack_counters *ctr)
+{
+    const size_t len = (size_t)n * trk->cfg.descriptor_len;
+    size_t i;
+    ctr->appearance_calls++;
+    if (trk->describe(trk->describe_user, trk->boxes, n, out) != 0) {
+        ctr->appearance_failures++;
+        return 0;
+    }
+    for (i = 0; i < len; i++)
+        if (!(out[i] >= 0.0f) || !(out[i] <= 3.0e38f))
+            out[i] = 0.0f;
+    return 1;
+}
+
+static void particle_boxes(gentrack_tracker *trk)
+{
+    const gentrack_particles *p = &trk->particles;
+    const uint32_t n = trk->tracks.n * p->per_target;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        gentrack_box b;
+        b.u = p->x[0][i];
+        b.v = p->x[1][i];
+        b.w = p->x[2][i];
+        b.h = p->x[3][i];
+        gentrack_box_to_tlwh(&b, &trk->boxes[i].x, &trk->boxes[i].y, &trk->boxes[i].w, &trk->boxes[i].h);
+    }
+}
+
+/* Particle descriptors for the current positions; 0 when the callback
+ * failed (the frame continues on motion alone). */
+static int describe_particles(gentrack_tracker *trk, gentrack_counters *ctr)
+{
+    particle_boxes(trk);
+    return describe_boxes(trk, trk->tracks.n * trk->particles.per_target, trk->particles.desc, ctr);
+}
+
+static void save_particle_descriptors(gentrack_tracker *trk)
+{
+    const size_t n = (size_t)trk->tracks.n * trk->particles.per_target * trk->cfg.descriptor_len;
+    memcpy(trk->particles.prev_desc, trk->particles.desc, n * sizeof(float));
+}
+
+/* Constant-velocity prediction of every live track for this frame. */
+static void predict(gentrack_tracker *trk)
+{
+    gentrack_tracks *tr = &trk->tracks;
+    uint32_t t;
+    for (t = 0; t < tr->n; t++) {
+        const float *v = &tr->vel[4 * t];
+        gentrack_box b = tr->box[t];
+        b.u += v[0];
+        b.v += v[1];
+        b.w = b.w + v[2] < GENTRACK_MIN_SIDE ? GENTRACK_MIN_SIDE : b.w + v[2];
+        b.h = b.h + v[3] < GENTRACK_MIN_SIDE ? GENTRACK_MIN_SIDE : b.h + v[3];
+        tr->pred[t] = b;
+    }
+}
+
+/* Stages 1-2: sampling (eq.1) and PSO (eq.2-4) for every live track. */
+static void refine_particles(gentrack_tracker *trk, int appearance, gentrack_counters *ctr)
+{
+    const gentrack_config *cfg = &trk->cfg;
+    gentrack_tracks *tr = &trk->tracks;
+    gentrack_pso_ctx c;
+    uint32_t t, it;
+
+    c.cfg = cfg;
+    c.tr = tr;
+    c.p = &trk->particles;
+    c.desc_len = cfg->descriptor_len;
+    c.chi = gentrack_pso_constriction(cfg->pso_c1, cfg->pso_c2);
+    for (t = 0; t < tr->n; t++)
+        gentrack_sample_particles(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], c.p, t);
+    if (appearance) {
+        appearance = describe_particles(trk, ctr);
+        if (appearance)
+            save_particle_descriptors(trk);
+    }
+    /* eq.3 without appearance: lambda_s counts as 0, so f = f_m */
+    c.lambda_s = appearance ? cfg->lambda_s : 0.0f;
+    c.lambda_m = appearance ? cfg->lambda_m : 1.0f;
+    for (t = 0; t < tr->n; t++)
+        gentrack_pso_init(&c, t);
+    for (it = 0; it < cfg->pso_iterations; it++) {
+        for (t = 0; t < tr->n; t++)
+            gentrack_pso_move(&c, &trk->rng, t);
+        if (appearance) {
+            save_particle_descriptors(trk);
+            appearance = describe_particles(trk, ctr);
+            if (!appearance) {
+                c.lambda_s = 0.0f;
+                c.lambda_m = 1.0f;
+            }
+        }
+        for (t = 0; t < tr->n; t++)
+            gentrack_pso_evaluate(&c, t);
+    }
+}
+
+static int describe_detections(gentrack_tracker *trk, gentrack_counters *ctr)
+{
+    gentrack_dets *d = &trk->dets;
+    uint32_t k;
+    for (k = 0; k < d->n; k++)
+        gentrack_box_to_tlwh(&d->box[k], &trk->boxes[k].x, &trk->boxes[k].y, &trk->boxes[k].w,
+                             &trk->boxes[k].h);
+    if (!describe_boxes(trk, d->n, d->desc, ctr))
+        return 0;
+    for (k = 0; k < d->n; k++)
+        d->has_desc[k] = 1;
+    return 1;
+}
+
+static void write_result(gentrack_tracker *trk, uint32_t frame, uint32_t n_events, gentrack_result *out)
+{
+    const gentrack_config *cfg = &trk->cfg;
+    const gentrack_tracks *tr = &trk->tracks;
+    uint32_t t;
+    for (t = 0; t < tr->n; t++) {
+        gentrack_track *o = &trk->out_tracks[t];
+        const float *v = &tr->vel[4 * t];
+        o->id = tr->id[t];
+        gentrack_box_to_tlwh(&tr->box[t], &o->x, &o->y, &o->w, &o->h);
+        o->vx = v[0];
+        o->vy = v[1];
+        o->vw = v[2];
+        o->vh = v[3];
+        o->penalty = tr->pen[t];
+        o->age = tr->age[t];
+        o->confidence = tr->conf[t];
+        o->hits = tr->hits[t];
+        o->unmatched = tr->unmatched[t];
+        o->det_index = tr->det[t] >= 0 ? (int32_t)trk->dets.src[tr->det[t]] : -1;
+        o->class_id = tr->cls[t];
+        o->cluster_id = tr->cluster[t];
+        o->kind = tr->kind[t];
+        o->confirmed = tr->confirmed[t];
+        o->reported = tr->confirmed[t] &&
+                      (tr->kind[t] != GENTRACK_TRACK_WEAK || tr->pen[t] < cfg->report_penalty);
+        o->reserved_ = 0;
+    }
+    out->frame = frame;
+    out->n_tracks = tr->n;
+    out->tracks = trk->out_tracks;
+    out->n_events = n_events;
+    out->events = trk->out_events;
+}
+
+gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets, uint32_t n_dets,
+                              uint32_t frame, gentrack_result *out)
+{
+    const gentrack_config *cfg;
+    gentrack_counters ctr;
+    gentrack_update_ctx uc;
+    int appearance;
+
+    if (out)
+        memset(out, 0, sizeof(*out));
+    if (!trk || !out || (n_dets > 0 && !dets))
+        return GENTRACK_ERR_NULL;
+#ifdef GENTRACK_GUARDS
+    /* debug builds verify the whole arena every frame */
+    if (gentrack_check(trk) != GENTRACK_OK)
+        return GENTRACK_ERR_CORRUPT;
+#else
+    if (trk->magic != GENTRACK_MAGIC || trk->arena != (const void *)trk)
+        return GENTRACK_ERR_CORRUPT;
+#endif
+    if (trk->frames > 0 && frame <= trk->last_frame)
+        return GENTRACK_ERR_BAD_ARGUMENT;
+    cfg = &trk->cfg;
+    memset(&ctr, 0, sizeof(ctr));
+    ctr.detections_in = n_dets;
+
+    gentrack_dets_ingest(&trk->dets, dets, n_dets, trk->det_heap, &ctr.detections_rejected,
+                         &ctr.detections_dropped);
+    appearance = trk->describe != NULL && cfg->descriptor_len > 0 && cfg->lambda_s > 0.0f;
+    if (appearance && trk->dets.n > 0)
+        appearance = describe_detections(trk, &ctr);
+
+    predict(trk);
+    gentrack_find_neighbours(cfg, &trk->tracks);
+    if (trk->tracks.n > 0)
+        refine_particles(trk, appearance, &ctr);
+
+    gentrack_associate_global(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->assoc, &ctr);
+
+    uc.cfg = cfg;
+    uc.tr = &trk->tracks;
+    uc.d = &trk->dets;
+    uc.events = trk->out_events;
+    uc.event_cap = trk->event_cap;
+    uc.n_events = 0;
+    uc.next_id = &trk->next_id;
+    uc.ctr = &ctr;
+    uc.remove = trk->remove;
+    uc.desc_len = appearance ? cfg->descriptor_len : 0;
+    gentrack_update_tracks(&uc);
+
+    trk->frames++;
+    trk->last_frame = frame;
+    write_result(trk, frame, uc.n_events, out);
+    out->counters = ctr;
     return GENTRACK_OK;
 }

@@ -6,9 +6,11 @@
 #include <stdint.h>
 
 #include "arena.h"
+#include "associate.h"
 #include "gentrack/gentrack.h"
 #include "grid.h"
 #include "prng.h"
+#include "state.h"
 
 #define GENTRACK_MAGIC 0x47544b33u /* "GTK3" */
 
@@ -19,9 +21,23 @@ struct gentrack_tracker {
     const void *arena;          /* the caller's buffer; the tracker starts there */
     gentrack_config cfg;
     gentrack_rng rng;
+    uint32_t next_id;           /* ids start at 1 and are never reused */
+    uint32_t frames;            /* steps since init or reset */
+    uint32_t last_frame;
+    gentrack_describe_fn describe;
+    void *describe_user;
+
+    gentrack_tracks tracks;
+    gentrack_particles particles;
+    gentrack_dets dets;
+    gentrack_assoc_scratch assoc;
     gentrack_grid grid;         /* eq.11 occupancy grid and labels */
-    void *assign_ws;            /* linear assignment workspace */
-    size_t assign_ws_size;
+    uint32_t *det_heap;         /* max_detections: top-confidence selection */
+    uint8_t *remove;            /* max_targets */
+    gentrack_rect *boxes;       /* max_targets * particles boxes for the callback (A > 0) */
+    gentrack_track *out_tracks; /* max_targets */
+    gentrack_event *out_events; /* event_cap */
+    uint32_t event_cap;
 };
 
 #endif

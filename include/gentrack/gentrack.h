@@ -220,10 +220,11 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
  * against gentrack_mem_size() on many configurations.
  */
 #define GENTRACK_MEM_SIZE_BOUND(T, D, S, H, A, W, HI, C, K)                                   \
-    ((size_t)(4096u                                                                        \
-     + (size_t)(T) * (1024u + 48u * (size_t)(S) + 24u * (size_t)(H) + 8u * (size_t)(A))      \
-     + (size_t)(D) * (128u + 4u * (size_t)(A))                                              \
-     + (size_t)(K) * 96u                                                                  \
+    ((size_t)(4096u                                                                          \
+     + (size_t)(T) * (512u + 16u * (size_t)(H) + 4u * (size_t)(A)                            \
+                      + (size_t)(S) * (96u + 8u * (size_t)(A)))                              \
+     + (size_t)(D) * (96u + 4u * (size_t)(A))                                                \
+     + (size_t)(K) * (64u + 4u * (size_t)(K))                                                \
      + (((size_t)(W) + (C) - 1u) / (C) + 2u) * (((size_t)(HI) + (C) - 1u) / (C) + 2u) * 3u))
 
 /* The tracker. Opaque: it lives inside the caller's arena. */
@@ -264,6 +265,113 @@ GENTRACK_API gentrack_status gentrack_get_diagnostics(const gentrack_tracker *tr
                                                       gentrack_diagnostics *out);
 
 
+/* ---- tracking ---------------------------------------------------------------- */
+
+/* One detection, MOTChallenge style: top-left x, y and size in pixels. */
+typedef struct gentrack_detection {
+    float x, y, w, h;
+    float confidence;           /* in [0, 1]; values outside are clamped */
+    int32_t class_id;           /* carried to the track; not used for matching */
+} gentrack_detection;
+
+/*
+ * Optional appearance callback (f_s of eq.3). Called with n boxes (top-left
+ * x, y, w, h in pixels) and must write n * descriptor_len non-negative floats
+ * to out, box after box (negative or non-finite values are clamped to 0). It
+ * returns 0 on success; any other value makes the tracker treat the rest of
+ * this frame as motion-only (lambda_s = 0) and count it in
+ * gentrack_counters.appearance_failures.
+ * Contract per gentrack_step, in this order: once with the frame's accepted
+ * detections (n <= max_detections; skipped when there are none), then, when
+ * there are live tracks, once with all freshly sampled particles of all live
+ * tracks and once after each of the pso_iterations moves (n = live tracks *
+ * particles <= max_targets * particles). So at most pso_iterations + 2 calls
+ * per frame, never re-entrant, never otherwise. Boxes may extend beyond the
+ * image or have been clamped to a side of 1 pixel.
+ */
+typedef int (*gentrack_describe_fn)(void *user, const gentrack_rect *boxes, uint32_t n, float *out);
+
+/* Installs (fn != NULL) or removes (fn == NULL) the appearance callback.
+ * GENTRACK_ERR_BAD_ARGUMENT when fn != NULL but the tracker was configured
+ * with descriptor_len == 0. */
+GENTRACK_API gentrack_status gentrack_set_appearance(gentrack_tracker *trk, gentrack_describe_fn fn,
+                                                     void *user);
+
+typedef enum gentrack_track_kind {
+    GENTRACK_TRACK_NEW = 0,     /* born this frame from an unmatched detection */
+    GENTRACK_TRACK_STRONG = 1,  /* matched to a detection this frame */
+    GENTRACK_TRACK_WEAK = 2     /* not matched this frame; coasting (eq.7-9) */
+} gentrack_track_kind;
+
+/* One live track in a step result. */
+typedef struct gentrack_track {
+    uint32_t id;                /* per tracker, from 1, monotonic, never reused */
+    float x, y, w, h;           /* box, top-left form, pixels */
+    float vx, vy, vw, vh;       /* regressed velocity of centre and size, pixels/frame */
+    float penalty;              /* X^pen in [0, 1] */
+    float age;                  /* X^age in [0, max_age] */
+    float confidence;           /* confidence of the last matched detection */
+    uint32_t hits;              /* frames matched in total */
+    uint32_t unmatched;         /* consecutive unmatched frames (l of eq.7) */
+    int32_t det_index;          /* index into this frame's input detections, or -1 */
+    int32_t class_id;           /* class of the last matched detection */
+    uint32_t cluster_id;        /* association cluster (0 when not clustered) */
+    uint8_t kind;               /* gentrack_track_kind */
+    uint8_t confirmed;          /* 1 once it has had confirm_hits matches */
+    uint8_t reported;           /* 1 when it should be shown: confirmed, and weak only while penalty < report_penalty */
+    uint8_t reserved_;
+} gentrack_track;
+
+typedef enum gentrack_event_kind {
+    GENTRACK_EVENT_BORN = 0,      /* a new track started */
+    GENTRACK_EVENT_CONFIRMED = 1, /* a track reached confirm_hits */
+    GENTRACK_EVENT_LOST = 2,      /* a strong track became weak */
+    GENTRACK_EVENT_RECOVERED = 3, /* a weak track was matched again */
+    GENTRACK_EVENT_REMOVED = 4    /* a track expired (eq.10) or a tentative track missed */
+} gentrack_event_kind;
+
+typedef struct gentrack_event {
+    uint32_t id;
+    uint32_t kind;              /* gentrack_event_kind */
+} gentrack_event;
+
+/* Per-frame counters: what the step did, including everything it refused. */
+typedef struct gentrack_counters {
+    uint32_t detections_in;         /* n_dets passed in */
+    uint32_t detections_rejected;   /* non-finite or non-positive boxes, NaN confidence */
+    uint32_t detections_dropped;    /* valid but beyond max_detections (lowest confidence first) */
+    uint32_t births_refused;        /* birth candidates refused because max_targets tracks live */
+    uint32_t mask_tests;            /* eq.12 distance tests */
+    uint32_t cost_evaluations;      /* full eq.5 costs computed (valid pairs) */
+    uint32_t problems;              /* assignment problems solved */
+    uint32_t largest_problem;       /* max(rows, cols) of the largest one */
+    uint32_t solver_overflows;      /* problems larger than solver_capacity, split or solved greedily */
+    uint32_t appearance_calls;      /* descriptor callback invocations */
+    uint32_t appearance_failures;   /* callback returned non-zero */
+    uint32_t events_dropped;        /* events beyond the event buffer (never with the default sizing) */
+} gentrack_counters;
+
+/* The result of one step. Arrays live in the tracker's arena and stay valid
+ * until the next gentrack_step or gentrack_reset. */
+typedef struct gentrack_result {
+    uint32_t frame;
+    uint32_t n_tracks;              /* every live track, reported or not */
+    const gentrack_track *tracks;   /* ordered by id */
+    uint32_t n_events;
+    const gentrack_event *events;
+    gentrack_counters counters;
+} gentrack_result;
+
+/*
+ * Runs one frame: particles (eq.1), PSO (eq.2-4), association (eq.5-6, 12),
+ * updates (eq.7-10) and velocity regression. dets may be NULL when n_dets is
+ * 0. frame is a caller label that must increase from step to step
+ * (GENTRACK_ERR_BAD_ARGUMENT otherwise; the tracker is then unchanged).
+ * Invalid detections are skipped and counted, never fatal. On error the
+ * tracker is unchanged and out is zeroed.
+ */
+GENTRACK_API gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets,
+                                           uint32_t n_dets, uint32_t frame, gentrack_result *out);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,23 @@
+/* Valid-pair mask (eq.12) and the particle matching cost (eq.5-6). */
+#ifndef GENTRACK_COST_H
+#define GENTRACK_COST_H
+
+#include "gentrack/gentrack.h"
+#include "state.h"
+
+/* eq.12: 1 when the track's reference centre lies within lambda_D * diagonal
+ * of the detection from the detection's centre, else 0 (also for invalid
+ * boxes). The reference is the track's prediction for this frame. */
+int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det);
+
+/* eq.6: C_m = sigma_u * (1 - IoU_comb) + sigma_d * C_d, in [0, 1]. */
+float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *particle, const gentrack_box *det);
+
+/*
+ * eq.5: C = lambda_p * mean_s C_m(particle_s, det) + lambda_d * (1 - conf)
+ *         + lambda_h * penalty, over the S particles of track t.
+ */
+float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                         const gentrack_box *det, float conf, float penalty);
+
+#endif

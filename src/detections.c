@@ -1,0 +1,112 @@
+#include "detections.h"
+
+#include <math.h>
+
+/* Also rejects boxes whose centre overflows float (x + w/2 = inf). */
+static int det_usable(const gentrack_detection *d)
+{
+    gentrack_box b = gentrack_box_from_tlwh(d->x, d->y, d->w, d->h);
+    return isfinite(d->x) && isfinite(d->y) && gentrack_box_valid(&b) && !isnan(d->confidence);
+}
+
+static float clamp_conf(float c)
+{
+    return c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
+}
+
+/* "a ranks below b": lower confidence, or equal confidence and later index,
+ * so the kept set is deterministic. */
+static int below(const gentrack_detection *in, uint32_t a, uint32_t b)
+{
+    float ca = clamp_conf(in[a].confidence), cb = clamp_conf(in[b].confidence);
+    return ca < cb || (ca == cb && a > b);
+}
+
+/* Min-heap on rank: the root is the weakest detection kept so far. */
+static void sift_down(uint32_t *h, uint32_t n, uint32_t i, const gentrack_detection *in)
+{
+    for (;;) {
+        uint32_t l = 2u * i + 1u, r = l + 1u, m = i, t;
+        if (l < n && below(in, h[l], h[m]))
+            m = l;
+        if (r < n && below(in, h[r], h[m]))
+            m = r;
+        if (m == i)
+            return;
+        t = h[i];
+        h[i] = h[m];
+        h[m] = t;
+        i = m;
+    }
+}
+
+static void sift_up(uint32_t *h, uint32_t i, const gentrack_detection *in)
+{
+    while (i > 0) {
+        uint32_t p = (i - 1u) / 2u, t;
+        if (!below(in, h[i], h[p]))
+            return;
+        t = h[i];
+        h[i] = h[p];
+        h[p] = t;
+        i = p;
+    }
+}
+
+static void sort_u32(uint32_t *a, uint32_t n)
+{
+    uint32_t i, j;
+    /* heap order to input order; an insertion sort is enough because this
+     * only runs on frames that overflow the capacity */
+    for (i = 1; i < n; i++) {
+        uint32_t v = a[i];
+        for (j = i; j > 0 && a[j - 1] > v; j--)
+            a[j] = a[j - 1];
+        a[j] = v;
+    }
+}
+
+void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, uint32_t *heap,
+                          uint32_t *rejected, uint32_t *dropped)
+{
+    uint32_t i, kept = 0, usable = 0;
+
+    *rejected = 0;
+    *dropped = 0;
+    for (i = 0; i < n; i++) {
+        if (!det_usable(&in[i])) {
+            (*rejected)++;
+            continue;
+        }
+        usable++;
+        if (kept < d->cap) {
+            heap[kept] = i;
+            sift_up(heap, kept, in);
+            kept++;
+        } else if (below(in, heap[0], i)) {
+            heap[0] = i;
+            sift_down(heap, kept, 0, in);
+        }
+    }
+    *dropped = usable - kept;
+    if (*dropped > 0)
+        sort_u32(heap, kept);
+    else if (kept > 1) {
+        /* without an overflow the heap holds exactly the usable indices:
+         * restore input order cheaply by a second pass */
+        uint32_t k = 0;
+        for (i = 0; i < n; i++)
+            if (det_usable(&in[i]))
+                heap[k++] = i;
+    }
+    for (i = 0; i < kept; i++) {
+        const gentrack_detection *s = &in[heap[i]];
+        d->box[i] = gentrack_box_from_tlwh(s->x, s->y, s->w, s->h);
+        d->conf[i] = clamp_conf(s->confidence);
+        d->cls[i] = s->class_id;
+        d->src[i] = heap[i];
+        d->track[i] = -1;
+        d->has_desc[i] = 0;
+    }
+    d->n = kept;
+}

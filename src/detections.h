@@ -1,0 +1,19 @@
+/* Detection intake: validation, confidence clamp and the max_detections cap. */
+#ifndef GENTRACK_DETECTIONS_H
+#define GENTRACK_DETECTIONS_H
+
+#include "gentrack/gentrack.h"
+#include "state.h"
+
+/*
+ * Copies the usable detections of in[0..n) into d (centre form). A detection
+ * is rejected (counted in *rejected) when any of x, y, w, h is non-finite, w
+ * or h is <= 0, or the confidence is NaN; confidences are clamped to [0, 1].
+ * When more than d->cap remain, the d->cap most confident are kept (ties: the
+ * lower input index) and the rest counted in *dropped. Kept detections stay
+ * in input order. heap is scratch of d->cap uint32 entries.
+ */
+void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, uint32_t *heap,
+                          uint32_t *rejected, uint32_t *dropped);
+
+#endif

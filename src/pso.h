@@ -1,0 +1,59 @@
+/* Particle swarm refinement (eq.2-4) and the neighbour search it uses. */
+#ifndef GENTRACK_PSO_H
+#define GENTRACK_PSO_H
+
+#include "gentrack/gentrack.h"
+#include "prng.h"
+#include "state.h"
+
+/* Everything the fitness needs, gathered once per frame. */
+typedef struct gentrack_pso_ctx {
+    const gentrack_config *cfg;
+    gentrack_tracks *tr;
+    gentrack_particles *p;
+    uint32_t desc_len;      /* A; 0 or appearance off this frame: motion only */
+    float lambda_s;         /* eq.3 weights in use (lambda_s = 0 without appearance) */
+    float lambda_m;
+    float chi;              /* Clerc-Kennedy constriction factor */
+} gentrack_pso_ctx;
+
+/* chi = 2 / |2 - phi - sqrt(phi^2 - 4 phi)|, phi = c1 + c2 > 4. */
+float gentrack_pso_constriction(float c1, float c2);
+
+/*
+ * Psi of eq.4: for every live track, up to GENTRACK_MAX_NEIGHBOURS nearest
+ * other tracks whose centre lies within epsilon_nei = nei_radius * diagonal
+ * of the track's own box (so the threshold adapts to the target's size).
+ * Uses the previous optimal states (tr->box before the update).
+ */
+void gentrack_find_neighbours(const gentrack_config *cfg, gentrack_tracks *tr);
+
+/* eq.3 motion fitness f_m: 1 - min(|a - b| / d_om, 1) over (u, v, w, h),
+ * d_om = motion_norm * diag; 0 when diag <= 0 or not finite. */
+float gentrack_fitness_motion(const float a[4], const float b[4], float d_om);
+
+/* Cosine similarity of two non-negative descriptors, in [0, 1]; 0 when either
+ * is all zeros. */
+float gentrack_cosine(const float *a, const float *b, uint32_t n);
+
+/*
+ * eq.4 social fitness of a particle at position x (velocity vx = x - X_{t-1}
+ * of its track) against the track's neighbours: 1 without neighbours.
+ */
+float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float x[4]);
+
+/* eq.2 fitness of particle s of track t at its current position. */
+float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s);
+
+/* Fitness of the freshly sampled particles: personal bests and the global best. */
+void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t);
+
+/* One constriction-factor move of every particle of track t (velocity and
+ * position; remembers the prior position for f^p). */
+void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_rng *rng, uint32_t t);
+
+/* Re-evaluates track t's particles after a move; updates personal and
+ * global bests. */
+void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t);
+
+#endif

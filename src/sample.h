@@ -1,0 +1,35 @@
+/* Particle sampling by the random motion model (eq.1). */
+#ifndef GENTRACK_SAMPLE_H
+#define GENTRACK_SAMPLE_H
+
+#include "gentrack/gentrack.h"
+#include "prng.h"
+#include "state.h"
+
+/* Smallest box side a particle or weak track may shrink to, pixels. */
+#define GENTRACK_MIN_SIDE 1.0f
+
+/* Per-component bounds derived from a box's size: U_X^max, U_V^max, V^max. */
+typedef struct gentrack_motion_bounds {
+    float ux[4];    /* U_X^max = umax_x * (w, h, w, h) */
+    float uv[4];    /* U_V^max = umax_v * (w, h, w, h) */
+    float vmax[4];  /* V^max = vmax * (w, h, w, h) */
+} gentrack_motion_bounds;
+
+void gentrack_motion_bounds_of(const gentrack_config *cfg, const gentrack_box *b,
+                               gentrack_motion_bounds *out);
+
+/* Clamps each velocity component to (-V^max, V^max) (eq.1 constraint). */
+void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb);
+
+/*
+ * eq.1 for track t: S particles around its previous state X with velocity V:
+ *   V_s = clamp(V + eps_v * U_V),          U_V in (-U_V^max, U_V^max)
+ *   X_s = X + lambda_v * V_s + lambda_x * eps_x * U_X,  U_X in (-U_X^max, U_X^max)
+ * Sizes are kept >= GENTRACK_MIN_SIDE. PSO velocities start at 0 and the
+ * personal bests at the sampled positions (their fitness is set by pso.c).
+ */
+void gentrack_sample_particles(const gentrack_config *cfg, gentrack_rng *rng, const gentrack_box *x,
+                               const float v[4], gentrack_particles *p, uint32_t t);
+
+#endif

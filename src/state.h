@@ -1,0 +1,73 @@
+/* Per-track and per-particle state, structure of arrays, placed in the arena.
+ * Tracks are dense: indices 0..n-1 are live, ordered by id (births append,
+ * removals compact in place), so every per-frame loop runs over live tracks
+ * only. Particle arrays are indexed track * S + s. */
+#ifndef GENTRACK_STATE_H
+#define GENTRACK_STATE_H
+
+#include <stdint.h>
+
+#include "geometry.h"
+
+/* Neighbours kept per track for the social term (eq.4) and eq.8: the nearest
+ * ones within epsilon_nei. */
+#define GENTRACK_MAX_NEIGHBOURS 8u
+
+typedef struct gentrack_tracks {
+    uint32_t n;                 /* live tracks */
+    uint32_t cap;               /* max_targets */
+    uint32_t *id;
+    gentrack_box *box;          /* X_t: current optimal state */
+    gentrack_box *prev;         /* X_{t-1}: state before this frame's update */
+    gentrack_box *pred;         /* constant-velocity prediction for this frame */
+    float *vel;                 /* V: 4 per track (du, dv, dw, dh) per frame */
+    float *pen;                 /* X^pen */
+    float *age;                 /* X^age */
+    float *conf;                /* last matched detection confidence */
+    uint32_t *hits;
+    uint32_t *unmatched;        /* l */
+    int32_t *det;               /* matched detection this frame (accepted index) or -1 */
+    int32_t *cls;
+    uint8_t *kind;              /* gentrack_track_kind */
+    uint8_t *confirmed;
+    uint32_t *cluster;
+    /* history ring for velocity regression: H boxes per track */
+    gentrack_box *hist;
+    uint32_t *hist_len;         /* entries in use (<= H) */
+    uint32_t *hist_head;        /* index of the newest entry */
+    /* PSO global best (eq.2) */
+    gentrack_box *gbest;
+    float *gbest_fit;
+    /* appearance reference descriptor, A per track (A = 0: none) */
+    float *ref_desc;
+    uint8_t *has_ref;
+    /* neighbours (indices into the live tracks), found once per frame */
+    uint32_t *nei;              /* GENTRACK_MAX_NEIGHBOURS per track */
+    uint8_t *n_nei;
+} gentrack_tracks;
+
+typedef struct gentrack_particles {
+    uint32_t per_target;        /* S */
+    float *x[4];                /* position u, v, w, h */
+    float *vx[4];               /* PSO velocity */
+    float *bx[4];               /* personal best */
+    float *bfit;                /* personal best fitness */
+    float *prev_x[4];           /* position before the last PSO move (f^p) */
+    float *desc;                /* current descriptors, S * A per track */
+    float *prev_desc;           /* descriptors at prev_x */
+} gentrack_particles;
+
+/* This frame's accepted detections (validated, capped, centre form). */
+typedef struct gentrack_dets {
+    uint32_t n;
+    uint32_t cap;               /* max_detections */
+    gentrack_box *box;
+    float *conf;
+    int32_t *cls;
+    uint32_t *src;              /* index into the caller's array */
+    int32_t *track;             /* matched track (live index) or -1 */
+    float *desc;                /* A per detection */
+    uint8_t *has_desc;
+} gentrack_dets;
+
+#endif

@@ -1,0 +1,301 @@
+#include "update.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "sample.h"
+#include "velocity.h"
+
+/* Weight of the newest matched descriptor in the cached reference. */
+#define REF_DESC_RATE 0.3f
+
+static void emit(gentrack_update_ctx *c, uint32_t id, gentrack_event_kind kind)
+{
+    if (c->n_events < c->event_cap) {
+        c->events[c->n_events].id = id;
+        c->events[c->n_events].kind = (uint32_t)kind;
+        c->n_events++;
+    } else {
+        c->ctr->events_dropped++;
+    }
+}
+
+static float clampf(float x, float lo, float hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+float gentrack_recovery_trust(const gentrack_config *cfg, int has_strong_neighbour, float f_g, float delta_e)
+{
+    float s;
+    if (!has_strong_neighbour)
+        return 1.0f;
+    s = cfg->rho_re - f_g + delta_e;
+    return s > 0.0f ? 1.0f : (s < 0.0f ? -1.0f : 0.0f);
+}
+
+float gentrack_weak_delta(const gentrack_config *cfg, uint32_t l, float f_g, float delta_e)
+{
+    const float sigma = cfg->eta * (float)cfg->max_age;
+    const float lf = (float)l;
+    const float grow = 1.0f - expf(-(lf * lf) / (2.0f * sigma * sigma));
+    return grow * (1.0f - f_g + delta_e);
+}
+
+float gentrack_entrance_penalty(const gentrack_config *cfg, float u, float v)
+{
+    uint32_t i;
+    for (i = 0; i < cfg->n_entrances; i++) {
+        const gentrack_rect *r = &cfg->entrances[i];
+        if (u >= r->x && u <= r->x + r->w && v >= r->y && v <= r->y + r->h)
+            return cfg->entrance_penalty;
+    }
+    return 0.0f;
+}
+
+float gentrack_median(float *x, uint32_t n)
+{
+    uint32_t i, j;
+    for (i = 1; i < n; i++) {
+        float v = x[i];
+        for (j = i; j > 0 && x[j - 1] > v; j--)
+            x[j] = x[j - 1];
+        x[j] = v;
+    }
+    return n % 2u ? x[n / 2u] : 0.5f * (x[n / 2u - 1u] + x[n / 2u]);
+}
+
+static void adopt_descriptor(gentrack_update_ctx *c, uint32_t t, uint32_t k, int fresh)
+{
+    const uint32_t A = c->desc_len;
+    float *ref = &c->tr->ref_desc[(size_t)t * A];
+    const float *dd = &c->d->desc[(size_t)k * A];
+    uint32_t a;
+    if (A == 0 || !c->d->has_desc[k])
+        return;
+    if (fresh || !c->tr->has_ref[t]) {
+        memcpy(ref, dd, (size_t)A * sizeof(float));
+    } else {
+        for (a = 0; a < A; a++)
+            ref[a] += REF_DESC_RATE * (dd[a] - ref[a]);
+    }
+    c->tr->has_ref[t] = 1;
+}
+
+static void update_strong(gentrack_update_ctx *c, uint32_t t)
+{
+    gentrack_tracks *tr = c->tr;
+    const uint32_t k = (uint32_t)tr->det[t];
+    if (tr->kind[t] == GENTRACK_TRACK_WEAK)
+        emit(c, tr->id[t], GENTRACK_EVENT_RECOVERED);
+    tr->box[t] = c->d->box[k];
+    tr->pen[t] = 0.0f;
+    tr->age[t] = 0.0f;
+    tr->unmatched[t] = 0;
+    tr->hits[t]++;
+    tr->conf[t] = c->d->conf[k];
+    tr->cls[t] = c->d->cls[k];
+    tr->kind[t] = GENTRACK_TRACK_STRONG;
+    if (!tr->confirmed[t] && tr->hits[t] >= c->cfg->confirm_hits) {
+        tr->confirmed[t] = 1;
+        emit(c, tr->id[t], GENTRACK_EVENT_CONFIRMED);
+    }
+    adopt_descriptor(c, t, k, 0);
+}
+
+/* eq.8-9 position of weak track t; its size stays (no scale drift). */
+static void move_weak(gentrack_update_ctx *c, uint32_t t)
+{
+    const gentrack_config *cfg = c->cfg;
+    gentrack_tracks *tr = c->tr;
+    const float *vel = &tr->vel[4 * t];
+    const float speed = sqrtf(vel[0] * vel[0] + vel[1] * vel[1]);
+    float cu[GENTRACK_MAX_NEIGHBOURS], cv[GENTRACK_MAX_NEIGHBOURS];
+    float pu[GENTRACK_MAX_NEIGHBOURS], pv[GENTRACK_MAX_NEIGHBOURS];
+    uint32_t k, nb = 0;
+
+    for (k = 0; k < tr->n_nei[t]; k++) {
+        const uint32_t j = tr->nei[t * GENTRACK_MAX_NEIGHBOURS + k];
+        if (tr->det[j] < 0)
+            continue; /* only strong neighbours are reliable */
+        cu[nb] = tr->box[j].u;
+        cv[nb] = tr->box[j].v;
+        pu[nb] = tr->prev[j].u;
+        pv[nb] = tr->prev[j].v;
+        nb++;
+    }
+    if (nb > 0 && speed > 0.0f) {
+        /* displacement of the neighbours' median (eq.8, first case) */
+        const float du = gentrack_median(cu, nb) - gentrack_median(pu, nb);
+        const float dv = gentrack_median(cv, nb) - gentrack_median(pv, nb);
+        const float dn = sqrtf(du * du + dv * dv);
+        const float delta = dn > 0.0f ? (vel[0] * du + vel[1] * dv) / (speed * dn) : 0.0f;
+        if (delta >= cfg->delta_d) {
+            tr->box[t].u = tr->prev[t].u + du;
+            tr->box[t].v = tr->prev[t].v + dv;
+            return;
+        }
+    }
+    /* eq.9 gate: slow tracks stay put */
+    if (speed < cfg->tau_v)
+        return;
+    /* eq.8 second case with eq.9's prediction */
+    tr->box[t].u = (1.0f - cfg->sigma_g) * (tr->prev[t].u + vel[0]) + cfg->sigma_g * tr->gbest[t].u;
+    tr->box[t].v = (1.0f - cfg->sigma_g) * (tr->prev[t].v + vel[1]) + cfg->sigma_g * tr->gbest[t].v;
+}
+
+static int has_strong_neighbour(const gentrack_tracks *tr, uint32_t t)
+{
+    uint32_t k;
+    for (k = 0; k < tr->n_nei[t]; k++)
+        if (tr->det[tr->nei[t * GENTRACK_MAX_NEIGHBOURS + k]] >= 0)
+            return 1;
+    return 0;
+}
+
+static void update_weak(gentrack_update_ctx *c, uint32_t t)
+{
+    const gentrack_config *cfg = c->cfg;
+    gentrack_tracks *tr = c->tr;
+    const float dmax = (float)cfg->max_age;
+    float de, zeta, dt;
+
+    if (!tr->confirmed[t]) {
+        /* a tentative track that misses is dropped: one miss is the usual
+         * sign of a false positive */
+        c->remove[t] = 1;
+        return;
+    }
+    if (tr->kind[t] != GENTRACK_TRACK_WEAK)
+        emit(c, tr->id[t], GENTRACK_EVENT_LOST);
+    tr->kind[t] = GENTRACK_TRACK_WEAK;
+    tr->unmatched[t]++;
+    /* eq.7 */
+    de = gentrack_entrance_penalty(cfg, tr->prev[t].u, tr->prev[t].v);
+    zeta = gentrack_recovery_trust(cfg, has_strong_neighbour(tr, t), tr->gbest_fit[t], de);
+    dt = gentrack_weak_delta(cfg, tr->unmatched[t], tr->gbest_fit[t], de);
+    tr->pen[t] = clampf(tr->pen[t] + zeta * dt, 0.0f, 1.0f);
+    tr->age[t] = clampf(tr->age[t] + zeta * dt * dmax, 0.0f, dmax);
+    move_weak(c, t);
+    /* eq.10, and the coast limit that bounds a weak track's life whatever
+     * its fitness */
+    if (tr->age[t] >= dmax || tr->unmatched[t] >= cfg->max_coast)
+        c->remove[t] = 1;
+}
+
+static void birth(gentrack_update_ctx *c, uint32_t k)
+{
+    gentrack_tracks *tr = c->tr;
+    const uint32_t H = c->cfg->history_len;
+    const uint32_t t = tr->n;
+    if (t >= tr->cap) {
+        c->ctr->births_refused++;
+        return;
+    }
+    tr->n++;
+    tr->id[t] = (*c->next_id)++;
+    tr->box[t] = c->d->box[k];
+    tr->prev[t] = c->d->box[k];
+    tr->pred[t] = c->d->box[k];
+    memset(&tr->vel[4 * t], 0, 4 * sizeof(float));
+    tr->pen[t] = 0.0f;
+    tr->age[t] = 0.0f;
+    tr->conf[t] = c->d->conf[k];
+    tr->hits[t] = 1;
+    tr->unmatched[t] = 0;
+    tr->det[t] = (int32_t)k;
+    tr->cls[t] = c->d->cls[k];
+    tr->kind[t] = GENTRACK_TRACK_NEW;
+    tr->confirmed[t] = c->cfg->confirm_hits <= 1;
+    tr->cluster[t] = 0;
+    tr->hist_len[t] = 0;
+    tr->hist_head[t] = 0;
+    gentrack_history_push(tr, t, H, &tr->box[t]);
+    tr->gbest[t] = c->d->box[k];
+    tr->gbest_fit[t] = 1.0f;
+    tr->has_ref[t] = 0;
+    tr->n_nei[t] = 0;
+    c->remove[t] = 0;
+    c->d->track[k] = (int32_t)t;
+    emit(c, tr->id[t], GENTRACK_EVENT_BORN);
+    if (tr->confirmed[t])
+        emit(c, tr->id[t], GENTRACK_EVENT_CONFIRMED);
+    adopt_descriptor(c, t, k, 1);
+}
+
+/* Order-preserving compaction of the live tracks, so ids stay sorted. */
+static void compact(gentrack_update_ctx *c)
+{
+    gentrack_tracks *tr = c->tr;
+    const uint32_t H = c->cfg->history_len, A = c->cfg->descriptor_len;
+    uint32_t i, w = 0;
+    for (i = 0; i < tr->n; i++) {
+        if (c->remove[i]) {
+            emit(c, tr->id[i], GENTRACK_EVENT_REMOVED);
+            continue;
+        }
+        if (w != i) {
+            tr->id[w] = tr->id[i];
+            tr->box[w] = tr->box[i];
+            tr->prev[w] = tr->prev[i];
+            tr->pred[w] = tr->pred[i];
+            memcpy(&tr->vel[4 * w], &tr->vel[4 * i], 4 * sizeof(float));
+            tr->pen[w] = tr->pen[i];
+            tr->age[w] = tr->age[i];
+            tr->conf[w] = tr->conf[i];
+            tr->hits[w] = tr->hits[i];
+            tr->unmatched[w] = tr->unmatched[i];
+            tr->det[w] = tr->det[i];
+            tr->cls[w] = tr->cls[i];
+            tr->kind[w] = tr->kind[i];
+            tr->confirmed[w] = tr->confirmed[i];
+            tr->cluster[w] = tr->cluster[i];
+            memcpy(&tr->hist[(size_t)w * H], &tr->hist[(size_t)i * H], (size_t)H * sizeof(gentrack_box));
+            tr->hist_len[w] = tr->hist_len[i];
+            tr->hist_head[w] = tr->hist_head[i];
+            tr->gbest[w] = tr->gbest[i];
+            tr->gbest_fit[w] = tr->gbest_fit[i];
+            if (A > 0)
+                memcpy(&tr->ref_desc[(size_t)w * A], &tr->ref_desc[(size_t)i * A], (size_t)A * sizeof(float));
+            tr->has_ref[w] = tr->has_ref[i];
+            if (tr->det[w] >= 0)
+                c->d->track[tr->det[w]] = (int32_t)w;
+        }
+        w++;
+    }
+    tr->n = w;
+}
+
+void gentrack_update_tracks(gentrack_update_ctx *c)
+{
+    const gentrack_config *cfg = c->cfg;
+    gentrack_tracks *tr = c->tr;
+    const uint32_t n_old = tr->n, H = cfg->history_len;
+    uint32_t t, k;
+
+    for (t = 0; t < n_old; t++) {
+        tr->prev[t] = tr->box[t];
+        c->remove[t] = 0;
+    }
+    /* strong tracks first: weak ones read their neighbours' new states */
+    for (t = 0; t < n_old; t++)
+        if (tr->det[t] >= 0)
+            update_strong(c, t);
+    for (t = 0; t < n_old; t++)
+        if (tr->det[t] < 0)
+            update_weak(c, t);
+    /* history and velocity regression for the survivors */
+    for (t = 0; t < n_old; t++) {
+        gentrack_motion_bounds mb;
+        if (c->remove[t])
+            continue;
+        gentrack_history_push(tr, t, H, &tr->box[t]);
+        gentrack_velocity_regress(tr, t, H, cfg->regression_window, &tr->vel[4 * t]);
+        gentrack_motion_bounds_of(cfg, &tr->box[t], &mb);
+        gentrack_clamp_velocity(&tr->vel[4 * t], &mb);
+    }
+    compact(c);
+    for (k = 0; k < c->d->n; k++)
+        if (c->d->track[k] < 0 && c->d->conf[k] >= cfg->birth_confidence)
+            birth(c, k);
+}

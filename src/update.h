@@ -1,0 +1,39 @@
+/* Tracklet updates after association: strong, weak (eq.7-9) and new tracks,
+ * removal (eq.10), history and velocity regression. */
+#ifndef GENTRACK_UPDATE_H
+#define GENTRACK_UPDATE_H
+
+#include "gentrack/gentrack.h"
+#include "state.h"
+
+typedef struct gentrack_update_ctx {
+    const gentrack_config *cfg;
+    gentrack_tracks *tr;
+    gentrack_dets *d;
+    gentrack_event *events;
+    uint32_t event_cap;
+    uint32_t n_events;
+    uint32_t *next_id;
+    gentrack_counters *ctr;
+    uint8_t *remove;        /* scratch flag per track */
+    uint32_t desc_len;      /* A when appearance ran this frame, else 0 */
+} gentrack_update_ctx;
+
+/* Recovery trust zeta of eq.7: sign(rho_re - f_g + Delta_e) with strong
+ * neighbours, 1 otherwise (sign(0) = 0). */
+float gentrack_recovery_trust(const gentrack_config *cfg, int has_strong_neighbour, float f_g, float delta_e);
+
+/* Delta_t of eq.7 for l consecutive unmatched frames. */
+float gentrack_weak_delta(const gentrack_config *cfg, uint32_t l, float f_g, float delta_e);
+
+/* Delta_e: entrance_penalty when (u, v) lies in a configured entrance area. */
+float gentrack_entrance_penalty(const gentrack_config *cfg, float u, float v);
+
+/* Median of n floats (sorted in place; n >= 1). */
+float gentrack_median(float *x, uint32_t n);
+
+/* Applies the whole update; births come last so new tracks append in id
+ * order. Events go to ctx->events. */
+void gentrack_update_tracks(gentrack_update_ctx *ctx);
+
+#endif
