@@ -23,10 +23,10 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->image_width = 1920;
     cfg->image_height = 1080;
     cfg->grid_cell = 8;
-    cfg->solver_capacity = 256;
+    cfg->solver_capacity = 128;
     cfg->max_age = 30;
     cfg->confirm_hits = 2;
-    cfg->max_coast = 30;
+    cfg->max_coast = 20;
 
     cfg->eps_x = 0.05f;
     cfg->eps_v = 0.02f;
@@ -48,13 +48,13 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->pso_c1 = 2.05f;
     cfg->pso_c2 = 2.05f;
 
-    cfg->lambda_p = 0.8f;
-    cfg->lambda_d = 0.1f;
-    cfg->lambda_h = 0.1f;
+    cfg->lambda_p = 0.5f;
+    cfg->lambda_d = 0.45f;
+    cfg->lambda_h = 0.05f;
     cfg->sigma_u = 0.7f;
     cfg->sigma_d = 0.3f;
-    cfg->iou_height_weight = 0.3f;
-    cfg->cost_ceiling = 0.8f;
+    cfg->iou_height_weight = 0.1f;
+    cfg->cost_ceiling = 0.45f;
 
     cfg->rho_re = 0.5f;
     cfg->eta = 1.5f;
@@ -66,8 +66,8 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->grid_inflate = 0.25f;
     cfg->lambda_D = 1.5f;
 
-    cfg->birth_confidence = 0.6f;
-    cfg->report_penalty = 0.5f;
+    cfg->birth_confidence = 0.7f;
+    cfg->report_penalty = 0.0f;
 
     cfg->n_entrances = 0;
     cfg->seed = 0x9e3779b97f4a7c15ull;

@@ -1,5 +1,7 @@
 #include "cost.h"
 
+#include <math.h>
+
 #include "geometry.h"
 
 int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det)
@@ -17,19 +19,40 @@ float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *parti
     return cfg->sigma_u * (1.0f - iou) + cfg->sigma_d * gentrack_box_dist_cost(particle, det);
 }
 
+/*
+ * The hot loop of the tracker: S particle costs per valid pair. Particles
+ * always have finite centres and sides >= GENTRACK_MIN_SIDE and detections
+ * were validated on intake, so this kernel skips the invalid-box handling of
+ * geometry.c and works on the particle arrays directly (it vectorises). It
+ * computes the same eq.6 quantities as gentrack_motion_cost; the tests hold
+ * the two to 1e-5 of each other.
+ */
 float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
                          const gentrack_box *det, float conf, float penalty)
 {
     const uint32_t S = p->per_target, base = t * S;
+    const float *pu = p->x[0] + base, *pv = p->x[1] + base, *pw = p->x[2] + base, *ph = p->x[3] + base;
+    const float dx0 = det->u - 0.5f * det->w, dx1 = det->u + 0.5f * det->w;
+    const float dy0 = det->v - 0.5f * det->h, dy1 = det->v + 0.5f * det->h;
+    const float darea = det->w * det->h, ddiag = sqrtf(det->w * det->w + det->h * det->h);
+    const float wh = cfg->iou_height_weight, su = cfg->sigma_u, sd = cfg->sigma_d;
     float sum = 0.0f;
     uint32_t s;
+
     for (s = 0; s < S; s++) {
-        gentrack_box b;
-        b.u = p->x[0][base + s];
-        b.v = p->x[1][base + s];
-        b.w = p->x[2][base + s];
-        b.h = p->x[3][base + s];
-        sum += gentrack_motion_cost(cfg, &b, det);
+        const float x0 = pu[s] - 0.5f * pw[s], x1 = pu[s] + 0.5f * pw[s];
+        const float y0 = pv[s] - 0.5f * ph[s], y1 = pv[s] + 0.5f * ph[s];
+        const float iw = (x1 < dx1 ? x1 : dx1) - (x0 > dx0 ? x0 : dx0);
+        const float ihr = (y1 < dy1 ? y1 : dy1) - (y0 > dy0 ? y0 : dy0);
+        const float ih = ihr > 0.0f ? ihr : 0.0f;
+        const float inter = iw > 0.0f ? iw * ih : 0.0f;
+        const float iou2 = inter / (pw[s] * ph[s] + darea - inter);
+        const float hunion = (y1 > dy1 ? y1 : dy1) - (y0 < dy0 ? y0 : dy0);
+        const float iou = (1.0f - wh) * iou2 + wh * (ih / hunion);
+        const float du = pu[s] - det->u, dv = pv[s] - det->v;
+        const float dm = 0.5f * (sqrtf(pw[s] * pw[s] + ph[s] * ph[s]) + ddiag);
+        const float cd = sqrtf(du * du + dv * dv) / dm;
+        sum += su * (1.0f - iou) + sd * (cd < 1.0f ? cd : 1.0f);
     }
     return cfg->lambda_p * (sum / (float)S) + cfg->lambda_d * (1.0f - conf) + cfg->lambda_h * penalty;
 }

@@ -95,40 +95,44 @@ static inline uint32_t next_clear(const row_scan *r, uint32_t x)
     return x < r->cols ? x : r->cols;
 }
 
-/* floor(v / c) for v >= 0, c >= 1, corrected so that a value a hair below a
- * cell edge never rounds onto it (q * c is exact for any image size). */
-static double floor_div(double v, double c)
-{
-    double q = floor(v / c);
+/* Largest float below 2^32: every float in [0, PIXEL_MAX] converts to
+ * uint32_t without undefined behaviour. */
+#define PIXEL_MAX 4294967040.0f
 
-    if (q * c > v)
-        q -= 1.0;
-    else if ((q + 1.0) * c <= v)
-        q += 1.0;
-    return q;
+/* floor(v) as an integer for v in [0, +inf], saturating at PIXEL_MAX. The
+ * clamp happens in float, before the conversion (an out-of-range float to
+ * integer conversion is undefined); the conversion truncates, which is
+ * floor for v >= 0. */
+static uint32_t pixel_floor(float v)
+{
+    return (uint32_t)(v < PIXEL_MAX ? v : PIXEL_MAX);
 }
 
 /*
  * Cells [*first, *last] met by the closed pixel interval [lo, hi] clipped to
  * the half-open image extent [0, extent); cell k spans [k*cell, (k+1)*cell).
- * Returns 0 when the clipped interval is empty. The clamps to n - 1 only
- * matter if extent and n disagree.
+ * Returns 0 when the clipped interval is empty.
+ *
+ * Exact, in integers: for v >= 0 and an integer cell >= 1, floor(v / cell) =
+ * floor(v) / cell (integer division), so no division is rounded and a value
+ * a hair below a cell edge never lands on it. lo and hi may be +-inf. The
+ * clamps to n - 1 only matter if extent and n disagree (or extent > 2^32).
  */
-static int cell_span(double lo, double hi, double extent, uint32_t cell, uint32_t n,
+static int cell_span(float lo, float hi, float extent, uint32_t cell, uint32_t n,
                      uint32_t *first, uint32_t *last)
 {
-    double top, f, e;
+    uint32_t f, e;
 
     /* written so that NaN fails every test */
-    if (n == 0 || cell == 0 || !(extent > 0.0) || !(lo <= hi) || !(hi >= 0.0) || !(lo < extent))
+    if (n == 0 || cell == 0 || !(extent > 0.0f) || !(lo <= hi) || !(hi >= 0.0f) ||
+        !(lo < extent))
         return 0;
-    top = (double)(n - 1u);
-    if (lo < 0.0)
-        lo = 0.0;
-    f = floor_div(lo, (double)cell);
-    e = hi >= extent ? top : floor_div(hi, (double)cell);
-    *first = f < top ? (uint32_t)f : n - 1u;
-    *last = e < top ? (uint32_t)e : n - 1u;
+    if (lo < 0.0f)
+        lo = 0.0f; /* also turns -0.0f and -inf into 0 */
+    f = pixel_floor(lo) / cell;
+    e = hi >= extent ? n - 1u : pixel_floor(hi) / cell;
+    *first = f < n - 1u ? f : n - 1u;
+    *last = e < n - 1u ? e : n - 1u;
     return 1;
 }
 
@@ -211,7 +215,7 @@ void gentrack_grid_clear(gentrack_grid *g)
 
 uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float inflate)
 {
-    double hw, hh;
+    float hw, hh, x_lo, x_hi, y_lo, y_hi;
     uint32_t x0, x1, y0, y1, y, wa, wb, i;
     uint32_t lo_mask, hi_mask;
 
@@ -220,14 +224,19 @@ uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float i
     if (!isfinite(b->u) || !isfinite(b->v) || !isfinite(b->w) || !isfinite(b->h) ||
         !(b->w > 0.0f) || !(b->h > 0.0f) || !isfinite(inflate) || !(inflate >= 0.0f))
         return 0;
-    /* eq.11: the box grown by inflate * (w, h) on each side; double keeps
-     * every edge finite and exact enough for any float input */
-    hw = (0.5 + (double)inflate) * (double)b->w;
-    hh = (0.5 + (double)inflate) * (double)b->h;
-    if (!cell_span((double)b->u - hw, (double)b->u + hw, (double)g->img_w, g->cell, g->cols,
-                   &x0, &x1) ||
-        !cell_span((double)b->v - hh, (double)b->v + hh, (double)g->img_h, g->cell, g->rows,
-                   &y0, &y1))
+    /* eq.11: the box grown by inflate * (w, h) on each side, in float, one
+     * rounding per operation exactly as documented in grid.h. hw > 0 (it may
+     * overflow to +inf) and u is finite, so the edges are never NaN; an
+     * infinite edge is clipped like any other. Separate statements, and the
+     * build's -ffp-contract=off, keep u - hw from becoming an FMA. */
+    hw = (0.5f + inflate) * b->w;
+    hh = (0.5f + inflate) * b->h;
+    x_lo = b->u - hw;
+    x_hi = b->u + hw;
+    y_lo = b->v - hh;
+    y_hi = b->v + hh;
+    if (!cell_span(x_lo, x_hi, g->img_w, g->cell, g->cols, &x0, &x1) ||
+        !cell_span(y_lo, y_hi, g->img_h, g->cell, g->rows, &y0, &y1))
         return 0;
     /* eq.11 rasterised: the same run of bits in every row, set a word at a time */
     wa = x0 >> 5;

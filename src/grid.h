@@ -48,13 +48,18 @@ void gentrack_grid_clear(gentrack_grid *g);
 
 /*
  * eq.11: marks the cells covered by box b inflated by `inflate` * (w, h) on
- * each side, i.e. the closed box x in [u - (0.5 + inflate) w, u + (0.5 +
- * inflate) w] and likewise for y (edges computed in double), clipped to the
- * half-open image [0, img_w) x [0, img_h). Cell (x, y) holds the pixels
- * [x*cell, (x+1)*cell) x [y*cell, (y+1)*cell) and is marked when it meets the
- * clipped box. Returns the number of rows touched (0 when the box is invalid,
- * inflate is negative or non-finite, or the inflated box lies wholly outside
- * the image).
+ * each side, i.e. the closed box x in [x_lo, x_hi], y in [y_lo, y_hi] with
+ * the edges computed in float (single precision, IEEE round-to-nearest, each
+ * operation rounded to float, no fused multiply-add) as
+ *     hw = (0.5f + inflate) * w,   x_lo = u - hw,   x_hi = u + hw,
+ *     hh = (0.5f + inflate) * h,   y_lo = v - hh,   y_hi = v + hh
+ * (an edge that overflows is +-inf and is clipped like any other), clipped
+ * to the half-open image [0, img_w) x [0, img_h). Cell (x, y) holds the
+ * pixels [x*cell, (x+1)*cell) x [y*cell, (y+1)*cell) and is marked when it
+ * meets the clipped box; from the float edges on, the cell test is exact
+ * (integer arithmetic after clamping, no further rounding). Returns the
+ * number of rows touched (0 when the box is invalid, inflate is negative or
+ * non-finite, or the inflated box lies wholly outside the image).
  */
 uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float inflate);
 

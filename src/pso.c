@@ -79,25 +79,41 @@ float gentrack_cosine(const float *a, const float *b, uint32_t n)
     return c > 1.0f ? 1.0f : (c > 0.0f ? c : 0.0f);
 }
 
-float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float x[4])
+/* Per-track constants of the fitness, computed once per track and frame
+ * instead of once per particle evaluation. */
+typedef struct track_consts {
+    float d_om;     /* eq.3 motion normaliser */
+    float eps2;     /* 2 * epsilon_nei of eq.4 */
+    float vs_max;   /* |V_s^max| of eq.4 (centre components) */
+} track_consts;
+
+static void consts_of(const gentrack_pso_ctx *c, uint32_t t, track_consts *k)
+{
+    const gentrack_config *cfg = c->cfg;
+    const gentrack_box *me = &c->tr->box[t];
+    const float diag = gentrack_box_diag(me);
+    gentrack_motion_bounds mb;
+    gentrack_motion_bounds_of(cfg, me, &mb);
+    k->d_om = cfg->motion_norm * diag;
+    k->eps2 = 2.0f * cfg->nei_radius * diag;
+    /* V_s^max = V^max + U_V^max, as a magnitude of the centre velocity */
+    k->vs_max = centre_dist(mb.vmax[0] + mb.uv[0], mb.vmax[1] + mb.uv[1]);
+}
+
+static float social_k(const gentrack_pso_ctx *c, uint32_t t, const float x[4], const track_consts *kc)
 {
     const gentrack_tracks *tr = c->tr;
     const gentrack_config *cfg = c->cfg;
     const uint32_t n = tr->n_nei[t];
     const gentrack_box *me = &tr->box[t];
     const uint32_t *nei = &tr->nei[t * GENTRACK_MAX_NEIGHBOURS];
-    gentrack_motion_bounds mb;
-    float eps2, vs_max, sp = 0.0f, sv = 0.0f, pvu, pvv;
+    const float eps2 = kc->eps2, vs_max = kc->vs_max;
+    const float pvu = x[0] - me->u, pvv = x[1] - me->v;
+    float sp = 0.0f, sv = 0.0f;
     uint32_t k;
 
     if (n == 0)
         return 1.0f;
-    eps2 = 2.0f * cfg->nei_radius * gentrack_box_diag(me);
-    gentrack_motion_bounds_of(cfg, me, &mb);
-    /* V_s^max = V^max + U_V^max, as a magnitude of the centre velocity */
-    vs_max = centre_dist(mb.vmax[0] + mb.uv[0], mb.vmax[1] + mb.uv[1]);
-    pvu = x[0] - me->u;
-    pvv = x[1] - me->v;
     for (k = 0; k < n; k++) {
         const uint32_t j = nei[k];
         const float dp = centre_dist(x[0] - tr->box[j].u, x[1] - tr->box[j].v);
@@ -108,6 +124,13 @@ float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float
     return (cfg->xi_p * sp + cfg->xi_v * sv) / (float)n;
 }
 
+float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float x[4])
+{
+    track_consts k;
+    consts_of(c, t, &k);
+    return social_k(c, t, x, &k);
+}
+
 static void particle_pos(const gentrack_particles *p, uint32_t i, float out[4])
 {
     int k;
@@ -115,7 +138,7 @@ static void particle_pos(const gentrack_particles *p, uint32_t i, float out[4])
         out[k] = p->x[k][i];
 }
 
-float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
+static float fitness_k(const gentrack_pso_ctx *c, uint32_t t, uint32_t s, const track_consts *kc)
 {
     const gentrack_config *cfg = c->cfg;
     const gentrack_particles *p = c->p;
@@ -123,7 +146,6 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
     const uint32_t i = t * p->per_target + s;
     const gentrack_box *pred = &tr->pred[t];
     const float ref[4] = {pred->u, pred->v, pred->w, pred->h};
-    const float d_om = cfg->motion_norm * gentrack_box_diag(&tr->box[t]);
     float x[4], px[4], fh, fp;
     int k;
 
@@ -132,8 +154,8 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
         px[k] = p->prev_x[k][i];
     /* eq.3 for the history term (against the track's prediction) and the
      * exploration term (against the particle's prior position) */
-    fh = c->lambda_m * gentrack_fitness_motion(x, ref, d_om);
-    fp = c->lambda_m * gentrack_fitness_motion(x, px, d_om);
+    fh = c->lambda_m * gentrack_fitness_motion(x, ref, kc->d_om);
+    fp = c->lambda_m * gentrack_fitness_motion(x, px, kc->d_om);
     if (c->lambda_s > 0.0f) {
         const uint32_t A = c->desc_len;
         const float *dx = &p->desc[(size_t)i * A];
@@ -142,7 +164,14 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
         fp += c->lambda_s * gentrack_cosine(dx, &p->prev_desc[(size_t)i * A], A);
     }
     /* eq.2 */
-    return cfg->sigma_h * fh + cfg->sigma_p * fp + cfg->sigma_i * gentrack_fitness_social(c, t, x);
+    return cfg->sigma_h * fh + cfg->sigma_p * fp + cfg->sigma_i * social_k(c, t, x, kc);
+}
+
+float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
+{
+    track_consts k;
+    consts_of(c, t, &k);
+    return fitness_k(c, t, s, &k);
 }
 
 static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
@@ -163,9 +192,11 @@ static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
 void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t)
 {
     const uint32_t S = c->p->per_target;
+    track_consts k;
     uint32_t s;
+    consts_of(c, t, &k);
     for (s = 0; s < S; s++)
-        c->p->bfit[t * S + s] = gentrack_fitness(c, t, s);
+        c->p->bfit[t * S + s] = fitness_k(c, t, s, &k);
     update_gbest(c, t);
 }
 
@@ -207,11 +238,13 @@ void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t)
 {
     gentrack_particles *p = c->p;
     const uint32_t S = p->per_target;
+    track_consts kc;
     uint32_t s;
     int k;
+    consts_of(c, t, &kc);
     for (s = 0; s < S; s++) {
         const uint32_t i = t * S + s;
-        const float f = gentrack_fitness(c, t, s);
+        const float f = fitness_k(c, t, s, &kc);
         if (f > p->bfit[i]) {
             p->bfit[i] = f;
             for (k = 0; k < 4; k++)

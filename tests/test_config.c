@@ -98,7 +98,7 @@ static void test_weights(void **state)
     EXPECT(nei_radius, -1.0f, GENTRACK_ERR_CFG_SOCIAL);
     EXPECT(pso_c1, 1.0f, GENTRACK_ERR_CFG_PSO_COEFFS); /* 1 + 2.05 <= 4 */
     EXPECT(pso_c2, NAN, GENTRACK_ERR_CFG_PSO_COEFFS);
-    EXPECT(lambda_p, 0.5f, GENTRACK_ERR_CFG_COST_WEIGHTS);
+    EXPECT(lambda_p, 0.9f, GENTRACK_ERR_CFG_COST_WEIGHTS);
     EXPECT(lambda_h, INFINITY, GENTRACK_ERR_CFG_COST_WEIGHTS);
     EXPECT(sigma_u, 0.2f, GENTRACK_ERR_CFG_MOTION_COST);
     EXPECT(iou_height_weight, 1.5f, GENTRACK_ERR_CFG_MOTION_COST);

@@ -7,6 +7,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -813,24 +814,30 @@ static int box_valid(const gentrack_box *b)
            b->h > 0;
 }
 
-/* Marks the reference array for box b; returns rows touched. */
+/* Marks the reference array for box b; returns rows touched. The edges are
+ * the float values grid.h documents (one float rounding per operation);
+ * from there on ref_axis tests every cell exactly, in double. */
 static uint32_t ref_mark(uint8_t *occ, const tgrid *t, const gentrack_box *b, float inflate)
 {
-    double hw, hh;
+    float hw, hh, x_lo, x_hi, y_lo, y_hi;
     uint32_t x, y, touched = 0;
     uint8_t *colhit;
 
     if (!box_valid(b) || !(inflate >= 0.0f) || !isfinite(inflate))
         return 0;
-    hw = (0.5 + (double)inflate) * (double)b->w;
-    hh = (0.5 + (double)inflate) * (double)b->h;
+    hw = (0.5f + inflate) * b->w;
+    hh = (0.5f + inflate) * b->h;
+    x_lo = b->u - hw;
+    x_hi = b->u + hw;
+    y_lo = b->v - hh;
+    y_hi = b->v + hh;
     colhit = malloc(t->g.cols);
     assert_non_null(colhit);
     for (x = 0; x < t->g.cols; x++)
-        colhit[x] = (uint8_t)ref_axis((double)b->u - hw, (double)b->u + hw, t->width, t->cell, x);
+        colhit[x] = (uint8_t)ref_axis(x_lo, x_hi, t->width, t->cell, x);
     for (y = 0; y < t->g.rows; y++) {
         int any = 0;
-        if (!ref_axis((double)b->v - hh, (double)b->v + hh, t->height, t->cell, y))
+        if (!ref_axis(y_lo, y_hi, t->height, t->cell, y))
             continue;
         for (x = 0; x < t->g.cols; x++) {
             if (colhit[x]) {
@@ -1073,6 +1080,55 @@ static void test_mark_fixed(void **state)
             assert_int_equal(gentrack_grid_get(&t.g, x, y), 1);
     assert_int_equal(gentrack_grid_label(&t.g), 1);
 
+    /* enormous coordinates: edges overflow to +-inf or land far outside,
+     * and nothing converts an out-of-range float to an integer */
+    {
+        static const struct {
+            float u, w, inflate;
+            int cols; /* -1: nothing; 0: only column 0; 5: all */
+        } huge[] = {
+            {1e30f, 1e30f, 4.0f, 5},      /* [-3.5e30, 5.5e30] */
+            {-1e30f, 1e30f, 4.0f, 5},     /* [-5.5e30, 3.5e30] */
+            {1e30f, 2e30f, 0.0f, 5},      /* [0, 2e30] */
+            {-1e30f, 1e30f, 0.0f, -1},    /* [-1.5e30, -0.5e30] */
+            {1e30f, 1.0f, 4.0f, -1},      /* far right */
+            {-1e30f, 1.0f, 4.0f, -1},     /* far left */
+            {FLT_MAX, FLT_MAX, 4.0f, 5},  /* hw = inf: [-inf, inf] */
+            {FLT_MAX, FLT_MAX, 0.0f, -1}, /* [FLT_MAX / 2, inf] */
+            {-FLT_MAX, FLT_MAX, 0.5f, 0}, /* [-inf, 0]: closed at 0 */
+            {-FLT_MAX, FLT_MAX, 0.0f, -1},
+            {3e38f, 1e-30f, 4.0f, -1},
+            {-3e38f, 1e-30f, 4.0f, -1},
+        };
+        for (i = 0; i < sizeof huge / sizeof huge[0]; i++) {
+            gentrack_box c;
+            c.u = huge[i].u;
+            c.w = huge[i].w;
+            c.v = 5.0f;
+            c.h = 1.0f; /* rows 0..1 */
+            gentrack_grid_clear(&t.g);
+            memset(occ, 0, sizeof occ);
+            assert_int_equal(gentrack_grid_mark_box(&t.g, &c, huge[i].inflate),
+                             huge[i].cols < 0 ? 0 : 2);
+            assert_int_equal(ref_mark(occ, &t, &c, huge[i].inflate), huge[i].cols < 0 ? 0 : 2);
+            compare_bits(&t, occ);
+            for (x = 0; x < 5; x++)
+                assert_int_equal(gentrack_grid_get(&t.g, x, 0),
+                                 huge[i].cols == 5 || (huge[i].cols == 0 && x == 0));
+            /* the same along y */
+            c.v = c.u;
+            c.h = c.w;
+            c.u = 12.0f;
+            c.w = 1.0f; /* column 2 */
+            gentrack_grid_clear(&t.g);
+            memset(occ, 0, sizeof occ);
+            assert_int_equal(gentrack_grid_mark_box(&t.g, &c, huge[i].inflate),
+                             huge[i].cols < 0 ? 0 : huge[i].cols == 0 ? 1 : 3);
+            (void)ref_mark(occ, &t, &c, huge[i].inflate);
+            compare_bits(&t, occ);
+        }
+    }
+
     /* invalid boxes and inflation set nothing */
     gentrack_grid_clear(&t.g);
     for (i = 0; i < 3; i++) {
@@ -1114,6 +1170,60 @@ static void test_mark_fixed(void **state)
         gentrack_box c = {12, 7, 1, 1};
         assert_int_equal(gentrack_grid_mark_box(&t.g, &c, -0.0f), 1);
         assert_int_equal(gentrack_grid_get(&t.g, 2, 1), 1);
+    }
+    tgrid_free(&t);
+
+    /* Edges are rounded to float before the (exact) cell test. Above 2^24
+     * floats are 2 apart: with 2^20-pixel cells, column 17 starts at
+     * 17825792. u = 17825794, hw = 3 gives x_lo = 17825791 exactly, which
+     * rounds (tie to even) to 17825792, so column 16 is NOT marked; u =
+     * 17825790, hw = 1 gives x_hi = 17825791 -> 17825792, so column 17 IS. */
+    tgrid_make(&t, UINT32_C(1) << 25, 5, UINT32_C(1) << 20);
+    assert_int_equal(t.g.cols, 32);
+    assert_int_equal(t.g.rows, 1);
+    {
+        gentrack_box c = {17825794.0f, 2.0f, 6.0f, 2.0f};
+        uint8_t row[32];
+        assert_true(c.u - (0.5f + 0.0f) * c.w == 17825792.0f);
+        gentrack_grid_clear(&t.g);
+        memset(row, 0, sizeof row);
+        assert_int_equal(gentrack_grid_mark_box(&t.g, &c, 0.0f), 1);
+        assert_int_equal(ref_mark(row, &t, &c, 0.0f), 1);
+        compare_bits(&t, row);
+        for (x = 0; x < 32; x++)
+            assert_int_equal(gentrack_grid_get(&t.g, x, 0), x == 17);
+
+        c.u = 17825790.0f;
+        c.w = 2.0f;
+        assert_true(c.u + (0.5f + 0.0f) * c.w == 17825792.0f);
+        gentrack_grid_clear(&t.g);
+        memset(row, 0, sizeof row);
+        assert_int_equal(gentrack_grid_mark_box(&t.g, &c, 0.0f), 1);
+        assert_int_equal(ref_mark(row, &t, &c, 0.0f), 1);
+        compare_bits(&t, row);
+        for (x = 0; x < 32; x++)
+            assert_int_equal(gentrack_grid_get(&t.g, x, 0), x == 16 || x == 17);
+
+        /* the last column, and the image edge at 2^25 */
+        c.u = 33554430.0f;
+        c.w = 4.0f; /* [33554428, 33554432]: 2^25 itself is outside */
+        gentrack_grid_clear(&t.g);
+        assert_int_equal(gentrack_grid_mark_box(&t.g, &c, 0.0f), 1);
+        for (x = 0; x < 32; x++)
+            assert_int_equal(gentrack_grid_get(&t.g, x, 0), x == 31);
+        c.u = 33554436.0f; /* [33554434, 33554438] */
+        gentrack_grid_clear(&t.g);
+        assert_int_equal(gentrack_grid_mark_box(&t.g, &c, 0.0f), 0);
+        c.u = 33554440.0f; /* floats are 4 apart here */
+        c.w = 16.0f;       /* [33554432, 33554448]: starts on the edge */
+        assert_int_equal(gentrack_grid_mark_box(&t.g, &c, 0.0f), 0);
+        c.w = 17.0f; /* x_lo = 33554431.5 exactly, rounded to float: 2^25 */
+        assert_true(c.u - (0.5f + 0.0f) * c.w == 33554432.0f);
+        assert_int_equal(gentrack_grid_mark_box(&t.g, &c, 0.0f), 0);
+        c.w = 20.0f; /* x_lo = 33554430 */
+        assert_int_equal(gentrack_grid_mark_box(&t.g, &c, 0.0f), 1);
+        for (x = 0; x < 32; x++)
+            assert_int_equal(gentrack_grid_get(&t.g, x, 0), x == 31);
     }
     tgrid_free(&t);
 
