@@ -7,10 +7,10 @@
 int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det)
 {
     const float r = cfg->lambda_D * gentrack_box_diag(det);
-    const float du = track->u - det->u, dv = track->v - det->v;
-    /* squared distances avoid a sqrt per test; invalid boxes give r = 0 or
-     * NaN and fail the comparison */
-    return gentrack_box_valid(track) && r > 0.0f && du * du + dv * dv <= r * r;
+    /* the overflow-safe distance: squared distances of absurd (finite) boxes
+     * would overflow to inf <= inf or underflow to 0 <= 0; invalid boxes
+     * give r = 0 or an infinite distance and fail */
+    return gentrack_box_valid(track) && r > 0.0f && gentrack_box_center_dist(track, det) <= r;
 }
 
 float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *particle, const gentrack_box *det)
@@ -32,16 +32,19 @@ float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p
 {
     const uint32_t S = p->per_target, base = t * S;
     const float *pu = p->x[0] + base, *pv = p->x[1] + base, *pw = p->x[2] + base, *ph = p->x[3] + base;
-    const float dx0 = det->u - 0.5f * det->w, dx1 = det->u + 0.5f * det->w;
-    const float dy0 = det->v - 0.5f * det->h, dy1 = det->v + 0.5f * det->h;
+    /* edges relative to the detection centre, so small boxes far from the
+     * image origin keep their overlap exact */
+    const float dx1 = 0.5f * det->w, dx0 = -dx1;
+    const float dy1 = 0.5f * det->h, dy0 = -dy1;
     const float darea = det->w * det->h, ddiag = sqrtf(det->w * det->w + det->h * det->h);
     const float wh = cfg->iou_height_weight, su = cfg->sigma_u, sd = cfg->sigma_d;
     float sum = 0.0f;
     uint32_t s;
 
     for (s = 0; s < S; s++) {
-        const float x0 = pu[s] - 0.5f * pw[s], x1 = pu[s] + 0.5f * pw[s];
-        const float y0 = pv[s] - 0.5f * ph[s], y1 = pv[s] + 0.5f * ph[s];
+        const float du = pu[s] - det->u, dv = pv[s] - det->v;
+        const float x0 = du - 0.5f * pw[s], x1 = du + 0.5f * pw[s];
+        const float y0 = dv - 0.5f * ph[s], y1 = dv + 0.5f * ph[s];
         const float iw = (x1 < dx1 ? x1 : dx1) - (x0 > dx0 ? x0 : dx0);
         const float ihr = (y1 < dy1 ? y1 : dy1) - (y0 > dy0 ? y0 : dy0);
         const float ih = ihr > 0.0f ? ihr : 0.0f;
@@ -49,7 +52,6 @@ float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p
         const float iou2 = inter / (pw[s] * ph[s] + darea - inter);
         const float hunion = (y1 > dy1 ? y1 : dy1) - (y0 < dy0 ? y0 : dy0);
         const float iou = (1.0f - wh) * iou2 + wh * (ih / hunion);
-        const float du = pu[s] - det->u, dv = pv[s] - det->v;
         const float dm = 0.5f * (sqrtf(pw[s] * pw[s] + ph[s] * ph[s]) + ddiag);
         const float cd = sqrtf(du * du + dv * dv) / dm;
         sum += su * (1.0f - iou) + sd * (cd < 1.0f ? cd : 1.0f);

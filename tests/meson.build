@@ -13,6 +13,7 @@ unit_tests = {
   'grid' : files('test_grid.c'),
   'config' : files('test_config.c'),
   'tracker' : files('test_tracker.c'),
+  'stages' : files('test_stages.c'),
 }
 
 test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]

@@ -4,7 +4,8 @@
 #      them again under valgrind (memcheck, leaks are errors);
 #   2. debug build: the same suite with arena guard bytes compiled in;
 #   3. ASan + UBSan build: the same suite;
-#   4. the library alone for Cortex-M7 (arm-none-eabi, newlib): built, its
+#   4. a consumer project that pulls gentrack in as a Meson subproject;
+#   5. the library alone for Cortex-M7 (arm-none-eabi, newlib): built, its
 #      heap/stdio symbol check, and its code and data size.
 # Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
 # on the first failure; the last line counts the tests.
@@ -36,7 +37,7 @@ run_suite() { # dir [setup]
 
 summary() { printf '\ngentrack tests: %d passed, %d failed, %d skipped\n' "$passed" "$failed" "$skipped"; }
 
-setup() { # dir options...
+setup() { # builddir [options...]; a trailing plain path is the source dir
     d=$1; shift
     if [ -d "$d/meson-private" ]; then meson setup --reconfigure "$d" "$@" >/dev/null
     else meson setup "$d" "$@" >/dev/null; fi
@@ -60,6 +61,15 @@ setup "$root/asan" -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefi
 ninja -C "$root/asan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     run_suite "$root/asan"
+
+step "gentrack as a Meson subproject of another project"
+rm -rf "$root/consumer-src"
+mkdir -p "$root/consumer-src/subprojects"
+cp tests/consumer/meson.build tests/consumer/main.c "$root/consumer-src/"
+ln -s "$(pwd)" "$root/consumer-src/subprojects/gentrack"
+setup "$root/consumer" "$root/consumer-src"
+ninja -C "$root/consumer"
+run_suite "$root/consumer"
 
 step "Cortex-M7 library (arm-none-eabi)"
 if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
