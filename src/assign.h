@@ -13,7 +13,9 @@
  * assignment in which row i also owns one private "unmatched" column of cost
  * `ceiling`; those columns are implicit, never stored. The algorithm is the
  * shortest augmenting path method (Jonker-Volgenant / Crouse 2016) with dual
- * potentials, O(r^2 (c + r)) time and O(r + c) workspace. */
+ * potentials, O(r^2 (c + r)) time and O(r + c) workspace, computed entirely
+ * in float32 (no double arithmetic, for single-precision MCU FPUs; see
+ * assign.c for the precision analysis). */
 #ifndef GENTRACK_ASSIGN_H
 #define GENTRACK_ASSIGN_H
 
@@ -43,12 +45,22 @@ typedef struct gentrack_assign_result {
  * written (outputs and workspace are untouched). The workspace is scratch:
  * it needs no initialisation and is overwritten. rows == 0 or cols == 0 is
  * valid and matches nothing (ws_size may then be 0). Costs may be negative,
- * +-inf or NaN (NaN and +-inf count as forbidden). total is summed in double
- * and rounded to float.
+ * +-inf or NaN (NaN and +-inf count as forbidden); any finite magnitude up
+ * to FLT_MAX is handled without overflow. total is a compensated float sum,
+ * within about 2^-23 * (sum of |matched cost|) of the exact sum, and +-inf
+ * only when that sum is (to within that error) beyond float range.
+ * Precision: the objective is minimised up to the float rounding of the
+ * dual potentials: alternatives closer than the accumulated rounding (an
+ * ulp or so of the costs' magnitude per dual update) may be ranked either
+ * way. With costs in [0, 1] and a few hundred rows that is far below any
+ * meaningful cost difference.
  * Deterministic: the same input gives the same output. Among equally short
  * augmenting paths a free column beats an assigned one, then the lowest
  * index wins; the new row staying unmatched wins a tie against displacing
- * an earlier row.
+ * an earlier row. These tie rules are exact when the competing path lengths
+ * are equal in float (e.g. equal costs, or small multiples of a common power
+ * of two); near-ties within float rounding are resolved deterministically
+ * but not necessarily by them.
  */
 gentrack_status gentrack_assign_solve(const float *cost, const uint8_t *mask, uint32_t rows,
                                       uint32_t cols, uint32_t stride, float ceiling, void *ws,

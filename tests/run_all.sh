@@ -76,7 +76,7 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     setup "$root/arm" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
         -Dtools=disabled -Dexamples=disabled -Dbuildtype=minsize
     ninja -C "$root/arm"
-    if sh tests/check_symbols.sh arm-none-eabi-nm "$root/arm/src/libgentrack.a"; then
+    if sh tests/check_symbols.sh --no-double arm-none-eabi-nm "$root/arm/src/libgentrack.a"; then
         passed=$((passed + 1))
     else
         failed=$((failed + 1)); summary; exit 1

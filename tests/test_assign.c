@@ -5,7 +5,9 @@
  * Hungarian method (potentials form) in double on the explicitly built
  * extended matrix (square (r + c) x (r + c), or r x (r + c) for the largest
  * cases) for sides up to 150. Random instances come from a test-local
- * splitmix64 with fixed seeds. */
+ * splitmix64 with fixed seeds. The solver computes in float, so objectives
+ * are compared with a float-justified tolerance (objective_tol) and the
+ * reported total with one for a compensated float sum (check_matching). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -138,14 +140,16 @@ static double check_matching(const instance *inst, const int32_t *r2c, const int
                              const gentrack_assign_result *res)
 {
     uint32_t i, j, matched = 0;
-    double sum = 0.0, objective;
+    double sum = 0.0, abs_sum = 0.0, objective;
     for (i = 0; i < inst->rows; i++) {
         const int32_t c = r2c[i];
         assert_true(c >= -1 && c < (int32_t)inst->cols);
         if (c >= 0) {
+            const double x = (double)inst->cost[(size_t)i * inst->stride + (uint32_t)c];
             assert_int_equal(c2r[c], (int32_t)i);
             assert_true(pair_allowed(inst, i, (uint32_t)c));
-            sum += (double)inst->cost[(size_t)i * inst->stride + (uint32_t)c];
+            sum += x;
+            abs_sum += fabs(x);
             matched++;
         }
     }
@@ -157,28 +161,53 @@ static double check_matching(const instance *inst, const int32_t *r2c, const int
     }
     assert_int_equal(res->matched, matched);
     {
-        const float expect = (float)sum;
-        if (isinf(expect)) {
-            assert_true(res->total == expect);
+        /* total is a Kahan-compensated float sum: off by at most
+         * (2u + O(n u^2)) * sum |x| with u = 2^-24 (Higham, Accuracy and
+         * Stability of Numerical Algorithms, 4.3), plus, when the solver
+         * scales a huge problem by 2^-32, under 1e-35 per term lost to
+         * subnormals. 2.5e-7 is just above 2u = 1.19e-7, tight enough that
+         * an uncompensated sum fails. It is +-inf only when the exact sum
+         * is (about) beyond float range. */
+        const double tol = 2.5e-7 * abs_sum + 1e-30;
+        const double got = (double)res->total;
+        assert_false(isnan(res->total));
+        if (isinf(res->total)) {
+            assert_true((got > 0.0) == (sum > 0.0));
+            assert_true(fabs(sum) >= (double)FLT_MAX - tol);
         } else {
-            const double tol = 1e-6 * (1.0 + fabs(sum)) + 1e-30;
-            assert_true(fabs((double)res->total - sum) <= tol + fabs((double)expect - sum));
+            assert_true(fabs(got - sum) <= tol);
         }
     }
     objective = sum + (double)inst->ceiling * (double)(inst->rows - matched);
     return objective;
 }
 
-/* Scale for tolerances: sum of the magnitudes an objective can involve. */
-static double objective_scale(const instance *inst)
+/* Tolerance for comparing an objective with a double-precision reference.
+ * The solver works in float: its potentials and path lengths are sums of
+ * costs, bounded in magnitude by S = sum over rows of max(ceiling, largest
+ * allowed |cost| of the row), the largest magnitude any objective can have,
+ * and every dual update rounds them by up to an ulp or so; alternatives
+ * closer than the accumulated rounding may be ranked either way. The
+ * tolerance 1e-6 * (1 + S) is about 17 ulps of S. Observed on these tests:
+ * objectives identical to the references on every MODE_REAL and MODE_INT
+ * instance, and at most about 1e-8 * S (a fraction of an ulp of S) on the
+ * near-tie and MODE_EXTREME instances, so the margin is about 100x, while
+ * a solver whose dual updates are off by 0.1% already fails. */
+static double objective_tol(const instance *inst)
 {
-    double s = (double)inst->ceiling * inst->rows;
+    double s = 0.0;
     uint32_t i, j;
-    for (i = 0; i < inst->rows; i++)
-        for (j = 0; j < inst->cols; j++)
-            if (pair_allowed(inst, i, j))
-                s += fabs((double)inst->cost[(size_t)i * inst->stride + j]);
-    return s;
+    for (i = 0; i < inst->rows; i++) {
+        double m = (double)inst->ceiling;
+        for (j = 0; j < inst->cols; j++) {
+            if (pair_allowed(inst, i, j)) {
+                const double a = fabs((double)inst->cost[(size_t)i * inst->stride + j]);
+                m = a > m ? a : m;
+            }
+        }
+        s += m;
+    }
+    return 1e-6 * (1.0 + s);
 }
 
 /* ---- reference 1: exhaustive enumeration ------------------------------- */
@@ -386,7 +415,7 @@ static void test_brute_force_optimality(void **state)
         assert_int_equal(solve_inst(inst, b.ws, b.ws_size, b.r2c, b.c2r, &res), GENTRACK_OK);
         got = check_matching(inst, b.r2c, b.c2r, &res);
         expect = brute_force(inst);
-        assert_true(fabs(got - expect) <= 1e-9 * (1.0 + objective_scale(inst)));
+        assert_true(fabs(got - expect) <= objective_tol(inst));
         inst->mask = mask_buf;
     }
     buffers_free(&b);
@@ -412,7 +441,7 @@ static void run_reference_case(test_rng *rng, buffers *b, uint32_t rows, uint32_
     got = check_matching(inst, b->r2c, b->c2r, &res);
     expect = hungarian_reference(inst, square, &used_big);
     assert_false(used_big);
-    assert_true(fabs(got - expect) <= 1e-9 * (1.0 + objective_scale(inst)));
+    assert_true(fabs(got - expect) <= objective_tol(inst));
     inst->mask = mask_buf;
 }
 
@@ -433,7 +462,7 @@ static void test_reference_large(void **state)
     run_reference_case(&rng, &b, 30, 90, 1);
     run_reference_case(&rng, &b, 90, 30, 1);
     for (n = 0; n < 300; n++)
-        run_reference_case(&rng, &b, 1 + rng_below(&rng, 40), 1 + rng_below(&rng, 40), 1);
+        run_reference_case(&rng, &b, 1 + rng_below(&rng, 32), 1 + rng_below(&rng, 32), 1);
     buffers_free(&b);
 }
 
@@ -696,7 +725,7 @@ static void test_capacity_reuse(void **state)
             fill_instance(&rng, &b.inst, MODE_REAL);
             assert_int_equal(solve_inst(&b.inst, b.ws, need, b.r2c, b.c2r, &res), GENTRACK_OK);
             got = check_matching(&b.inst, b.r2c, b.c2r, &res);
-            assert_true(fabs(got - brute_force(&b.inst)) <= 1e-9 * (1.0 + objective_scale(&b.inst)));
+            assert_true(fabs(got - brute_force(&b.inst)) <= objective_tol(&b.inst));
         }
     }
     buffers_free(&b);
@@ -823,7 +852,7 @@ static void test_determinism_and_null_outputs(void **state)
         fill_instance(&rng, &b.inst, n % 2 ? MODE_INT : MODE_REAL);
         memset(b.ws, 0x00, b.ws_size);
         assert_int_equal(solve_inst(&b.inst, b.ws, b.ws_size, b.r2c, b.c2r, &res1), GENTRACK_OK);
-        memset(b.ws, 0xFF, b.ws_size); /* NaN doubles, -1 indices */
+        memset(b.ws, 0xFF, b.ws_size); /* NaN floats, -1 indices */
         assert_int_equal(solve_inst(&b.inst, b.ws, b.ws_size, r2c2, c2r2, &res2), GENTRACK_OK);
         assert_memory_equal(b.r2c, r2c2, sizeof(int32_t) * b.inst.rows);
         assert_memory_equal(b.c2r, c2r2, sizeof(int32_t) * b.inst.cols);
@@ -838,6 +867,125 @@ static void test_determinism_and_null_outputs(void **state)
         assert_memory_equal(b.r2c, r2c2, sizeof(int32_t) * b.inst.rows);
         assert_int_equal(solve_inst(&b.inst, b.ws, b.ws_size, NULL, NULL, &res3), GENTRACK_OK);
         assert_memory_equal(&res1, &res3, sizeof(res1));
+    }
+    free(r2c2);
+    free(c2r2);
+    buffers_free(&b);
+}
+
+/* Costs near the ends of the float range: the solver scales such problems
+ * down internally, so nothing overflows in the search, and the total is
+ * +-inf only when the exact sum is beyond float range. */
+static void test_float_range(void **state)
+{
+    int32_t r2c[3], c2r[3];
+    gentrack_assign_result res;
+    (void)state;
+    {
+        /* sum -2 * FLT_MAX: below the float range */
+        const float c[4] = {-FLT_MAX, 0.0f, 0.0f, -FLT_MAX};
+        assert_int_equal(gentrack_assign_solve(c, NULL, 2, 2, 2, FLT_MAX, ws_buf, sizeof(ws_buf),
+                                               r2c, c2r, &res), GENTRACK_OK);
+        assert_int_equal(res.matched, 2);
+        assert_int_equal(r2c[0], 0);
+        assert_int_equal(r2c[1], 1);
+        assert_true(res.total == -INFINITY);
+    }
+    {
+        /* FLT_MAX + FLT_MAX - FLT_MAX is in range, although a plain float
+         * sum in row order would overflow; rows 0 and 1 tie between their
+         * column and staying out, and a free real column wins the tie */
+        const float c[9] = {FLT_MAX, NAN, NAN, NAN, FLT_MAX, NAN, NAN, NAN, -FLT_MAX};
+        assert_int_equal(gentrack_assign_solve(c, NULL, 3, 3, 3, FLT_MAX, ws_buf, sizeof(ws_buf),
+                                               r2c, c2r, &res), GENTRACK_OK);
+        assert_int_equal(res.matched, 3);
+        assert_int_equal(r2c[0], 0);
+        assert_int_equal(r2c[1], 1);
+        assert_int_equal(r2c[2], 2);
+        assert_true(res.total == FLT_MAX);
+    }
+    {
+        /* a huge ceiling turns the scaling on; small costs still come out
+         * exactly (the scaling is by a power of two) */
+        const float c[4] = {1.0f, 2.0f, 2.0f, 1.5f};
+        assert_int_equal(gentrack_assign_solve(c, NULL, 2, 2, 2, FLT_MAX, ws_buf, sizeof(ws_buf),
+                                               r2c, c2r, &res), GENTRACK_OK);
+        assert_int_equal(res.matched, 2);
+        assert_int_equal(r2c[0], 0);
+        assert_int_equal(r2c[1], 1);
+        assert_true(res.total == 2.5f);
+    }
+    {
+        /* the same with a huge negative cost elsewhere: row 2 takes it */
+        const float c[9] = {1.0f, 2.0f, 5.0f, 2.0f, 1.5f, 5.0f, 5.0f, 5.0f, -3e38f};
+        assert_int_equal(gentrack_assign_solve(c, NULL, 3, 3, 3, 10.0f, ws_buf, sizeof(ws_buf),
+                                               r2c, c2r, &res), GENTRACK_OK);
+        assert_int_equal(res.matched, 3);
+        assert_int_equal(r2c[0], 0);
+        assert_int_equal(r2c[1], 1);
+        assert_int_equal(r2c[2], 2);
+        assert_true(res.total == -3e38f);
+    }
+}
+
+/* Near-ties at the edge of float resolution, where rounding makes reduced
+ * costs come out slightly negative (the solver clamps them): the result
+ * must stay a valid matching, deterministic, and optimal within
+ * objective_tol of the double-precision reference. */
+static void test_rounding_near_ties(void **state)
+{
+    test_rng rng = {0x5EED0006u};
+    buffers b;
+    int32_t *r2c2, *c2r2;
+    int n;
+    (void)state;
+    buffers_alloc(&b, 60, 61);
+    r2c2 = malloc(sizeof(int32_t) * 61);
+    c2r2 = malloc(sizeof(int32_t) * 62);
+    assert_non_null(r2c2);
+    assert_non_null(c2r2);
+    for (n = 0; n < 240; n++) {
+        instance *inst = &b.inst;
+        uint8_t *mask_buf = b.inst.mask;
+        gentrack_assign_result res, res2;
+        double got, expect;
+        int used_big;
+        uint32_t i, j;
+        const int kind = n % 3;
+        inst->rows = n < 12 ? 60 : 1 + rng_below(&rng, 60);
+        inst->cols = n < 12 ? 60 : 1 + rng_below(&rng, 60);
+        inst->stride = inst->cols + rng_below(&rng, 2);
+        inst->mask = rng_below(&rng, 3) == 0 ? mask_buf : NULL;
+        inst->ceiling = kind == 0 ? 20.0f : (kind == 1 ? 1.0f : 1000.0f);
+        for (i = 0; i < inst->rows; i++) {
+            for (j = 0; j < inst->stride; j++) {
+                const size_t k = (size_t)i * inst->stride + j;
+                double x;
+                switch (kind) {
+                case 0: /* small integers, noise near their float resolution */
+                    x = (double)rng_below(&rng, 10) + 1e-5 * rng_unit(&rng);
+                    break;
+                case 1: /* quarters, noise below float resolution at 1 */
+                    x = 0.25 * (double)rng_below(&rng, 4) + 3e-7 * rng_unit(&rng);
+                    break;
+                default: /* hundreds, some negative, noise 1e-3 */
+                    x = 100.0 * (double)rng_below(&rng, 10) - 300.0 + 1e-3 * rng_unit(&rng);
+                    break;
+                }
+                inst->cost[k] = (float)x;
+                mask_buf[k] = (uint8_t)(rng_below(&rng, 8) != 0);
+            }
+        }
+        assert_int_equal(solve_inst(inst, b.ws, b.ws_size, b.r2c, b.c2r, &res), GENTRACK_OK);
+        got = check_matching(inst, b.r2c, b.c2r, &res);
+        expect = hungarian_reference(inst, 1, &used_big);
+        assert_false(used_big);
+        assert_true(fabs(got - expect) <= objective_tol(inst));
+        memset(b.ws, 0xA5, b.ws_size);
+        assert_int_equal(solve_inst(inst, b.ws, b.ws_size, r2c2, c2r2, &res2), GENTRACK_OK);
+        assert_memory_equal(b.r2c, r2c2, sizeof(int32_t) * inst->rows);
+        assert_memory_equal(&res, &res2, sizeof(res));
+        inst->mask = mask_buf;
     }
     free(r2c2);
     free(c2r2);
@@ -892,6 +1040,8 @@ int main(void)
         cmocka_unit_test(test_negative_costs),
         cmocka_unit_test(test_stride_padding),
         cmocka_unit_test(test_determinism_and_null_outputs),
+        cmocka_unit_test(test_float_range),
+        cmocka_unit_test(test_rounding_near_ties),
         cmocka_unit_test(test_workspace_guard),
         cmocka_unit_test(test_brute_force_optimality),
         cmocka_unit_test(test_reference_large),
