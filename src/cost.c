@@ -21,8 +21,9 @@ float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *parti
 
 /*
  * The hot loop of the tracker: S particle costs per valid pair. Particles
- * always have finite centres and sides >= GENTRACK_MIN_SIDE and detections
- * were validated on intake, so this kernel skips the invalid-box handling of
+ * always have finite centres and sides >= GENTRACK_MIN_SIDE, detections were
+ * validated on intake (sides <= GENTRACK_MAX_BOX_SIDE, so areas and squared
+ * sides cannot overflow), so this kernel skips the invalid-box handling of
  * geometry.c and works on the particle arrays directly (it vectorises). It
  * computes the same eq.6 quantities as gentrack_motion_cost; the tests hold
  * the two to 1e-5 of each other.

@@ -2,11 +2,14 @@
 
 #include <math.h>
 
-/* Also rejects boxes whose centre overflows float (x + w/2 = inf). */
+/* Also rejects boxes whose centre overflows float (x + w/2 = inf) and sides
+ * above GENTRACK_MAX_BOX_SIDE, so every box the pipeline sees has areas and
+ * squared sides far inside float range. */
 static int det_usable(const gentrack_detection *d)
 {
     gentrack_box b = gentrack_box_from_tlwh(d->x, d->y, d->w, d->h);
-    return isfinite(d->x) && isfinite(d->y) && gentrack_box_valid(&b) && !isnan(d->confidence);
+    return isfinite(d->x) && isfinite(d->y) && gentrack_box_valid(&b) && b.w <= GENTRACK_MAX_BOX_SIDE &&
+           b.h <= GENTRACK_MAX_BOX_SIDE && !isnan(d->confidence);
 }
 
 static float clamp_conf(float c)

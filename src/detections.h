@@ -8,7 +8,7 @@
 /*
  * Copies the usable detections of in[0..n) into d (centre form). A detection
  * is rejected (counted in *rejected) when any of x, y, w, h is non-finite, w
- * or h is <= 0, or the confidence is NaN; confidences are clamped to [0, 1].
+ * or h is <= 0 or above GENTRACK_MAX_BOX_SIDE, or the confidence is NaN; confidences are clamped to [0, 1].
  * When more than d->cap remain, the d->cap most confident are kept (ties: the
  * lower input index) and the rest counted in *dropped. Kept detections stay
  * in input order. heap is scratch of d->cap uint32 entries.

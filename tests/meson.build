@@ -14,6 +14,7 @@ unit_tests = {
   'config' : files('test_config.c'),
   'tracker' : files('test_tracker.c'),
   'stages' : files('test_stages.c'),
+  'scenarios' : files('test_scenarios.c', 'scene.c'),
 }
 
 test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]

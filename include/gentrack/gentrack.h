@@ -239,8 +239,9 @@ typedef struct gentrack_tracker gentrack_tracker;
 GENTRACK_API gentrack_status gentrack_init(gentrack_tracker **trk, const gentrack_config *cfg,
                                            void *mem, size_t size);
 
-/* Forgets every track and re-seeds the PRNG with the configured seed, so the
- * tracker behaves exactly as after gentrack_init(). */
+/* Forgets every track, ids and frame numbers, and re-seeds the PRNG with the
+ * configured seed, so the tracker behaves exactly as after gentrack_init()
+ * except that an installed appearance callback stays installed. */
 GENTRACK_API gentrack_status gentrack_reset(gentrack_tracker *trk);
 
 /* The configuration the tracker was initialised with (NULL for NULL). */
@@ -266,6 +267,11 @@ GENTRACK_API gentrack_status gentrack_get_diagnostics(const gentrack_tracker *tr
 
 
 /* ---- tracking ---------------------------------------------------------------- */
+
+/* Detections with a side above this many pixels are rejected as degenerate:
+ * no camera produces them, and bounding every box keeps all geometry far
+ * from float overflow. */
+#define GENTRACK_MAX_BOX_SIDE 1.0e6f
 
 /* One detection, MOTChallenge style: top-left x, y and size in pixels. */
 typedef struct gentrack_detection {
@@ -338,7 +344,7 @@ typedef struct gentrack_event {
 /* Per-frame counters: what the step did, including everything it refused. */
 typedef struct gentrack_counters {
     uint32_t detections_in;         /* n_dets passed in */
-    uint32_t detections_rejected;   /* non-finite or non-positive boxes, NaN confidence */
+    uint32_t detections_rejected;   /* non-finite, non-positive or > GENTRACK_MAX_BOX_SIDE sides, NaN confidence */
     uint32_t detections_dropped;    /* valid but beyond max_detections (lowest confidence first) */
     uint32_t births_refused;        /* birth candidates refused because max_targets tracks live */
     uint32_t mask_tests;            /* eq.12 distance tests */
