@@ -53,6 +53,13 @@ if valgrind.found()
                    '--errors-for-leak-kinds=all', '--track-origins=yes', '--error-exitcode=42',
                    '--quiet'],
     timeout_multiplier : 10,
-    # the symbol checks are shell scripts, not our code
-    exclude_suites : ['symbols'])
+    # the symbol checks and the TrackEval wrapper test are scripts, not our code;
+    # OpenCV's thread pools keep memory valgrind calls lost, so tests that run
+    # OpenCV (suite opencv) are checked by the ASan build instead
+    exclude_suites : ['symbols', 'scripts', 'opencv'])
+endif
+
+# The tools' own tests (C++17), when the tools are built.
+if is_variable('tools_common_dep')
+  subdir('tools')
 endif

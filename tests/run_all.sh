@@ -1,9 +1,11 @@
 #!/bin/sh
 # The whole test job: what README calls "run the tests" and what CI runs.
-#   1. release build: unit, scenario, header and symbol tests, then all of
-#      them again under valgrind (memcheck, leaks are errors);
-#   2. debug build: the same suite with arena guard bytes compiled in;
-#   3. ASan + UBSan build: the same suite;
+#   1. release build: unit, scenario, header, symbol and tool tests (with the
+#      end-to-end sim -> demo run and the TrackEval wrapper check), then the
+#      library and parser suites again under valgrind (memcheck, leaks are
+#      errors; OpenCV's and the scripts' suites are left to ASan);
+#   2. debug build: the library's suites with arena guard bytes compiled in;
+#   3. ASan + UBSan build: everything but the scripts;
 #   4. a consumer project that pulls gentrack in as a Meson subproject;
 #   5. the library alone for Cortex-M7 (arm-none-eabi, newlib): built, its
 #      heap/stdio symbol check, and its code and data size.
@@ -25,13 +27,14 @@ count() { # meson test's summary of the run just finished
 
 step() { printf '\n==== %s ====\n' "$*"; }
 
-run_suite() { # dir [setup]
-    if [ -n "${2:-}" ]; then
-        meson test -C "$1" --print-errorlogs --setup="$2" || { count "$1" "$2"; summary; exit 1; }
-        count "$1" "$2"
+run_suite() { # dir [setup] [meson test args...]
+    d=$1; su=${2:-}; shift; [ $# -gt 0 ] && shift
+    if [ -n "$su" ]; then
+        meson test -C "$d" --print-errorlogs --setup="$su" "$@" || { count "$d" "$su"; summary; exit 1; }
+        count "$d" "$su"
     else
-        meson test -C "$1" --print-errorlogs || { count "$1"; summary; exit 1; }
-        count "$1"
+        meson test -C "$d" --print-errorlogs "$@" || { count "$d"; summary; exit 1; }
+        count "$d"
     fi
 }
 
@@ -51,16 +54,17 @@ run_suite "$root/release"
 step "release build under valgrind"
 run_suite "$root/release" valgrind
 
-step "debug build (arena guards on)"
-setup "$root/debug" -Dbuildtype=debug -Dtests=enabled
+step "debug build (arena guards on; the library's suites)"
+setup "$root/debug" -Dbuildtype=debug -Dtests=enabled -Dtools=disabled
 ninja -C "$root/debug"
 run_suite "$root/debug"
 
 step "ASan + UBSan build"
 setup "$root/asan" -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined -Db_lundef=false
 ninja -C "$root/asan"
+# the scripts suite (end-to-end, TrackEval) already ran in the release build
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    run_suite "$root/asan"
+    run_suite "$root/asan" "" --no-suite scripts
 
 step "gentrack as a Meson subproject of another project"
 rm -rf "$root/consumer-src"

@@ -1,1 +1,42 @@
-# Programs for people (demo, simulator, benchmark, evaluation) live here.
+# Programs for people: the MOTChallenge demo, the scene simulator, the
+# benchmark and the TrackEval wrapper. They own all file I/O and OpenCV;
+# the library never sees either.
+if not add_languages('cpp', required : get_option('tools'), native : false)
+  subdir_done()
+endif
+
+cxx = meson.get_compiler('cpp')
+tool_cpp_args = cxx.get_supported_arguments('-Wall', '-Wextra')
+opencv_dep = dependency('opencv4', required : get_option('tools'), include_type : 'system')
+inih_dep = dependency('inih', required : get_option('tools'))
+threads_dep = dependency('threads')
+
+if not opencv_dep.found() or not inih_dep.found()
+  message('gentrack tools need OpenCV 4 and inih (apt: libopencv-dev libinih-dev); skipping them')
+  subdir_done()
+endif
+
+# Shared by the tools and their tests: MOTChallenge files, config files,
+# HoG descriptors, the scene simulator.
+tools_common = static_library('gentrack_tools_common',
+  'mot_io.cpp', 'config_file.cpp', 'hog.cpp', 'scene_sim.cpp',
+  dependencies : [gentrack_dep, opencv_dep, inih_dep],
+  cpp_args : tool_cpp_args,
+  override_options : ['cpp_std=c++17', 'warning_level=2'])
+tools_common_dep = declare_dependency(link_with : tools_common,
+  include_directories : include_directories('.'),
+  dependencies : [gentrack_dep, opencv_dep, inih_dep])
+
+tool_opts = ['cpp_std=c++17', 'warning_level=2']
+gentrack_demo = executable('gentrack-demo', 'demo.cpp',
+  dependencies : [tools_common_dep, threads_dep], cpp_args : tool_cpp_args,
+  override_options : tool_opts, install : true)
+gentrack_sim = executable('gentrack-sim', 'sim.cpp',
+  dependencies : tools_common_dep, cpp_args : tool_cpp_args,
+  override_options : tool_opts, install : true)
+gentrack_bench = executable('gentrack-bench', 'bench.cpp',
+  dependencies : tools_common_dep, cpp_args : tool_cpp_args,
+  override_options : tool_opts, install : true)
+install_data('gentrack-eval', install_dir : get_option('bindir'), install_mode : 'rwxr-xr-x')
+gentrack_eval = files('gentrack-eval')
+hog_bench = executable('gentrack-hog-bench', 'hog_bench.cpp', dependencies : tools_common_dep, cpp_args : tool_cpp_args, override_options : tool_opts)

@@ -1,0 +1,156 @@
+// gentrack-bench: times the tracker alone. Detections are loaded (or
+// simulated) before the clock starts; only gentrack_step is timed. Prints one
+// machine-readable line per run:
+//   gentrack-bench seq=NAME frames=N repeat=R ms_mean=.. ms_median=.. ms_p90=.. ms_max=.. ...
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "config_file.hpp"
+#include "gentrack/gentrack.h"
+#include "mot_io.hpp"
+#include "scene_sim.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const char *kUsage =
+    "usage: gentrack-bench [--seq DIR [--det FILE]] [--preset NAME] [--frames N] [--repeat R]\n"
+    "                      [--seed N] [--config FILE]\n"
+    "\n"
+    "Times gentrack_step alone, detections preloaded. Without --seq it simulates a\n"
+    "scene with gentrack-sim's model (preset 'street' unless --preset), so it needs\n"
+    "no files. Prints one line of key=value pairs per run.\n";
+
+[[noreturn]] void die(const std::string &m)
+{
+    std::cerr << "gentrack-bench: " << m << "\n";
+    std::exit(2);
+}
+
+long parse_long(const std::string &flag, const std::string &v, long lo)
+{
+    char *end = nullptr;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || x < lo)
+        die(flag + " needs an integer >= " + std::to_string(lo) + ", got '" + v + "'");
+    return x;
+}
+
+double pct(std::vector<double> v, double q)
+{
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[(size_t)std::lround(q * (double)(v.size() - 1))];
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    std::string seqdir, det, preset = "street", config;
+    long frames = 0, repeat = 3;
+    uint64_t seed = 1;
+    for (int i = 1; i < argc; i++) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc)
+                die(a + " needs a value");
+            return argv[++i];
+        };
+        if (a == "--help" || a == "-h") {
+            std::cout << kUsage;
+            return 0;
+        } else if (a == "--seq") seqdir = value();
+        else if (a == "--det") det = value();
+        else if (a == "--preset") preset = value();
+        else if (a == "--frames") frames = parse_long(a, value(), 1);
+        else if (a == "--repeat") repeat = parse_long(a, value(), 1);
+        else if (a == "--seed") seed = (uint64_t)parse_long(a, value(), 0);
+        else if (a == "--config") config = value();
+        else die("unknown option '" + a + "' (see --help)");
+    }
+
+    try {
+        std::vector<std::vector<gentrack_detection>> by_frame;
+        std::string name;
+        int width, height;
+        if (!seqdir.empty()) {
+            const gtk::SeqInfo seq = gtk::read_seqinfo((fs::path(seqdir) / "seqinfo.ini").string());
+            const gtk::DetFile d =
+                gtk::read_detections(det.empty() ? (fs::path(seqdir) / "det" / "det.txt").string() : det, seq);
+            by_frame = gtk::by_frame(d, seq.seq_length);
+            name = seq.name;
+            width = seq.width;
+            height = seq.height;
+        } else {
+            gtk::SimParams p = gtk::preset(preset);
+            if (frames > 0)
+                p.frames = (int)frames;
+            gtk::Scene scene(p, seed);
+            for (int f = 0; f < p.frames; f++)
+                by_frame.push_back(scene.step().dets);
+            name = "sim-" + preset;
+            width = p.width;
+            height = p.height;
+        }
+        if (frames > 0 && (size_t)frames < by_frame.size())
+            by_frame.resize((size_t)frames);
+
+        gentrack_config cfg;
+        gentrack_config_default(&cfg);
+        cfg.image_width = (uint32_t)width;
+        cfg.image_height = (uint32_t)height;
+        if (!config.empty())
+            gtk::apply_config_file(config, cfg);
+        if (gentrack_status st = gentrack_config_validate(&cfg); st != GENTRACK_OK)
+            die(std::string("configuration: ") + gentrack_strerror(st));
+        const size_t need = gentrack_mem_size(&cfg);
+        std::vector<uint64_t> arena((need + 7) / 8);
+
+        size_t n_dets = 0;
+        for (const auto &f : by_frame)
+            n_dets += f.size();
+        for (long r = 0; r < repeat; r++) {
+            gentrack_tracker *trk = nullptr;
+            if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)
+                die(std::string("gentrack_init: ") + gentrack_strerror(st));
+            std::vector<double> ms;
+            ms.reserve(by_frame.size());
+            uint64_t tracks = 0, costs = 0, masks = 0;
+            for (size_t f = 0; f < by_frame.size(); f++) {
+                gentrack_result res;
+                const auto t0 = Clock::now();
+                const gentrack_status st = gentrack_step(trk, by_frame[f].data(), (uint32_t)by_frame[f].size(),
+                                                         (uint32_t)(f + 1), &res);
+                ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                if (st != GENTRACK_OK)
+                    die("gentrack_step: " + std::string(gentrack_strerror(st)));
+                tracks += res.n_tracks;
+                costs += res.counters.cost_evaluations;
+                masks += res.counters.mask_tests;
+            }
+            double sum = 0;
+            for (double x : ms)
+                sum += x;
+            const double n = (double)ms.size();
+            std::printf("gentrack-bench seq=%s frames=%zu run=%ld ms_mean=%.4f ms_median=%.4f ms_p90=%.4f "
+                        "ms_max=%.4f dets_per_frame=%.1f tracks_per_frame=%.1f costs_per_frame=%.1f "
+                        "mask_tests_per_frame=%.1f arena_bytes=%zu particles=%u pso_iterations=%u\n",
+                        name.c_str(), ms.size(), r + 1, sum / n, pct(ms, 0.5), pct(ms, 0.9),
+                        *std::max_element(ms.begin(), ms.end()), (double)n_dets / n, (double)tracks / n,
+                        (double)costs / n, (double)masks / n, need, cfg.particles, cfg.pso_iterations);
+        }
+    } catch (const std::exception &e) {
+        std::cerr << "gentrack-bench: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,409 @@
+// gentrack_config by name: the field table, config files and --set strings.
+#include "config_file.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <iterator>
+#include <string_view>
+#include <system_error>
+
+namespace gtk {
+namespace {
+
+#define GTK_FIELD(type, field, desc) ConfigField{#field, FieldType::type, offsetof(gentrack_config, field), desc}
+#define GTK_ENTRANCE(k)                                                                                      \
+    ConfigField{"entrance" #k, FieldType::RECT,                                                             \
+                offsetof(gentrack_config, entrances) + (k) * sizeof(gentrack_rect),                          \
+                "entrance area " #k ": x,y,w,h pixels; entrance_penalty applies inside"}
+
+// THE table: every field of gentrack_config, once.
+constexpr ConfigField kFields[] = {
+    // capacities: they fix the arena size
+    GTK_FIELD(U32, max_targets, "live tracks at once (k)"),
+    GTK_FIELD(U32, max_detections, "detections per frame (D); more are dropped by lowest confidence"),
+    GTK_FIELD(U32, particles, "particles per target (S)"),
+    GTK_FIELD(U32, pso_iterations, "PSO iterations per frame (0 disables PSO refinement)"),
+    GTK_FIELD(U32, history_len, "past states kept per track for velocity regression (H)"),
+    GTK_FIELD(U32, regression_window, "frames used by the velocity regression (F, 0 < F <= H)"),
+    GTK_FIELD(U32, descriptor_len, "appearance descriptor floats per box (0: motion only)"),
+    GTK_FIELD(U32, image_width, "largest image width the tracker sees (I_w), pixels"),
+    GTK_FIELD(U32, image_height, "largest image height the tracker sees (I_h), pixels"),
+    GTK_FIELD(U32, grid_cell, "occupancy grid cell size g_x = g_y, pixels (eq.11)"),
+    GTK_FIELD(U32, solver_capacity, "largest tracks-or-detections side of one assignment problem"),
+    GTK_FIELD(U32, max_age, "maximum age (d_max, eq.7 and eq.10), frames"),
+    GTK_FIELD(U32, confirm_hits, "matches before a track is reported (tentative stage)"),
+    GTK_FIELD(U32, max_coast, "a weak track is removed after this many unmatched frames"),
+    // eq.1: random motion model
+    GTK_FIELD(F32, eps_x, "eq.1 epsilon_X: state exploration gain"),
+    GTK_FIELD(F32, eps_v, "eq.1 epsilon_V: velocity exploration gain"),
+    GTK_FIELD(F32, lambda_x, "eq.1 lambda_X; lambda_x + lambda_v = 1"),
+    GTK_FIELD(F32, lambda_v, "eq.1 lambda_V"),
+    GTK_FIELD(F32, umax_x, "eq.1 U_X^max as a fraction of the previous box size"),
+    GTK_FIELD(F32, umax_v, "eq.1 U_V^max as a fraction of the previous box size"),
+    GTK_FIELD(F32, vmax, "eq.1 V^max as a fraction of the box size per frame"),
+    // eq.2-4: PSO fitness
+    GTK_FIELD(F32, sigma_h, "eq.2 history fitness weight; sigma_h + sigma_p + sigma_i = 1"),
+    GTK_FIELD(F32, sigma_p, "eq.2 exploration (personal best) fitness weight"),
+    GTK_FIELD(F32, sigma_i, "eq.2 social (interaction) fitness weight"),
+    GTK_FIELD(F32, lambda_s, "eq.3 appearance weight (0 without a descriptor callback); lambda_s + lambda_m = 1"),
+    GTK_FIELD(F32, lambda_m, "eq.3 motion weight"),
+    GTK_FIELD(F32, motion_norm, "eq.3 d_{o,m} as a multiple of the target's box diagonal"),
+    GTK_FIELD(F32, xi_p, "eq.4 position weight; xi_p + xi_v = 1"),
+    GTK_FIELD(F32, xi_v, "eq.4 velocity weight"),
+    GTK_FIELD(F32, nei_radius, "eq.4 epsilon_nei as a multiple of the target's box diagonal"),
+    GTK_FIELD(F32, pso_c1, "PSO cognitive coefficient (Clerc-Kennedy, pso_c1 + pso_c2 > 4)"),
+    GTK_FIELD(F32, pso_c2, "PSO social coefficient"),
+    // eq.5-6: matching cost
+    GTK_FIELD(F32, lambda_p, "eq.5 particle motion cost weight; lambda_p + lambda_d + lambda_h = 1"),
+    GTK_FIELD(F32, lambda_d, "eq.5 detection confidence weight"),
+    GTK_FIELD(F32, lambda_h, "eq.5 track penalty weight"),
+    GTK_FIELD(F32, sigma_u, "eq.6 IoU cost weight; sigma_u + sigma_d = 1"),
+    GTK_FIELD(F32, sigma_d, "eq.6 centre distance cost weight"),
+    GTK_FIELD(F32, iou_height_weight, "eq.6 weight of the height-interval IoU against 2-D IoU, in [0,1]"),
+    GTK_FIELD(F32, cost_ceiling, "pairs costing more stay unmatched, in (0,1]"),
+    // eq.7-9: weak tracks
+    GTK_FIELD(F32, rho_re, "eq.7 recovery threshold rho_re, in [0,1]"),
+    GTK_FIELD(F32, eta, "eq.7 sigma = eta * max_age, eta > 1"),
+    GTK_FIELD(F32, entrance_penalty, "eq.7 Delta_e inside entrance areas, in [0,1]"),
+    GTK_FIELD(F32, delta_d, "eq.8 velocity cosine threshold for the neighbour-driven update, in [-1,1]"),
+    GTK_FIELD(F32, sigma_g, "eq.8 trust of the PSO global best, in [0,1]"),
+    GTK_FIELD(F32, tau_v, "eq.9 speed gate, pixels per frame"),
+    // eq.11-12: association
+    GTK_FIELD(F32, grid_inflate, "eq.11 epsilon: box inflation ratio on the grid, in [0,4]"),
+    GTK_FIELD(F32, lambda_D, "eq.12 valid-pair radius as a multiple of the detection diagonal (> 1)"),
+    // lifecycle
+    GTK_FIELD(F32, birth_confidence, "unmatched detections below this do not start tracks"),
+    GTK_FIELD(F32, report_penalty, "weak tracks are reported while penalty < this (0: never)"),
+    // entrances: n_entrances comes after the entrance keys (each raises it)
+    GTK_ENTRANCE(0),
+    GTK_ENTRANCE(1),
+    GTK_ENTRANCE(2),
+    GTK_ENTRANCE(3),
+    GTK_FIELD(U32, n_entrances, "entrance areas in use; set after the entranceK lines, so it wins"),
+    GTK_FIELD(U64, seed, "PRNG seed: same seed and input give bit-identical output"),
+};
+
+#undef GTK_FIELD
+#undef GTK_ENTRANCE
+
+static_assert(GENTRACK_MAX_ENTRANCES == 4, "the table has entrance0..entrance3");
+
+constexpr std::size_t field_size(FieldType t)
+{
+    return t == FieldType::U32 ? 4 : t == FieldType::F32 ? 4 : t == FieldType::U64 ? 8 : sizeof(gentrack_rect);
+}
+
+// The table covers gentrack_config exactly: no two entries overlap and their
+// sizes add up to the struct's size, so a field added to the struct without a
+// table entry (or a typo'd offset) fails to compile.
+constexpr bool table_covers_config()
+{
+    std::size_t total = 0;
+    for (const ConfigField &a : kFields) {
+        if (a.offset + field_size(a.type) > sizeof(gentrack_config))
+            return false;
+        for (const ConfigField &b : kFields)
+            if (&a != &b && a.offset < b.offset + field_size(b.type) && b.offset < a.offset + field_size(a.type))
+                return false;
+        total += field_size(a.type);
+    }
+    return total == sizeof(gentrack_config);
+}
+static_assert(table_covers_config(), "gentrack_config changed: update the table in config_file.cpp");
+
+std::string_view trim(std::string_view s)
+{
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
+        s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+        s.remove_suffix(1);
+    return s;
+}
+
+std::string quote(std::string_view s)
+{
+    constexpr std::size_t max = 60;
+    if (s.size() > max)
+        return "'" + std::string(s.substr(0, max)) + "...'";
+    return "'" + std::string(s) + "'";
+}
+
+// The value check returns an empty string on success, or the reason.
+std::string parse_unsigned(std::string_view s, uint64_t max, uint64_t &out)
+{
+    const std::string_view orig = s;
+    if (s.empty())
+        return "missing value (expected an unsigned integer)";
+    if (s[0] == '-')
+        return quote(orig) + " is negative (expected an unsigned integer)";
+    if (s[0] == '+')
+        s.remove_prefix(1);
+    int base = 10;
+    if (s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
+        s.remove_prefix(2);
+        base = 16;
+    }
+    uint64_t v = 0;
+    const char *end = s.data() + s.size();
+    const auto r = std::from_chars(s.data(), end, v, base);
+    if (s.empty() || r.ptr == s.data())
+        return quote(orig) + " is not an unsigned integer";
+    if (r.ec == std::errc::result_out_of_range || (r.ec == std::errc() && r.ptr == end && v > max))
+        return quote(orig) + " is out of range (at most " + std::to_string(max) + ")";
+    if (r.ec != std::errc() || r.ptr != end)
+        return quote(orig) + " is not an unsigned integer (trailing characters)";
+    out = v;
+    return {};
+}
+
+std::string parse_float(std::string_view s, float &out)
+{
+    const std::string_view orig = s;
+    if (s.empty())
+        return "missing value (expected a number)";
+    if (s[0] == '+') {
+        s.remove_prefix(1);
+        if (s.empty() || s[0] == '+' || s[0] == '-')
+            return quote(orig) + " is not a number";
+    }
+    float v = 0.0f;
+    const char *end = s.data() + s.size();
+    const auto r = std::from_chars(s.data(), end, v, std::chars_format::general);
+    if (r.ec == std::errc::invalid_argument || r.ptr == s.data())
+        return quote(orig) + " is not a number";
+    if (r.ptr != end)
+        return quote(orig) + " is not a number (trailing characters)";
+    if (r.ec == std::errc::result_out_of_range)
+        return quote(orig) + " is out of the float range";
+    if (!std::isfinite(v))
+        return quote(orig) + " is not finite";
+    out = v;
+    return {};
+}
+
+std::string parse_rect(std::string_view s, gentrack_rect &out)
+{
+    float v[4];
+    std::size_t n = 0, start = 0;
+    for (;;) {
+        const std::size_t comma = s.find(',', start);
+        const std::string_view part =
+            trim(s.substr(start, comma == std::string_view::npos ? comma : comma - start));
+        if (n < 4) {
+            std::string err = parse_float(part, v[n]);
+            if (!err.empty())
+                return "component " + std::to_string(n + 1) + ": " + err;
+        }
+        n++;
+        if (comma == std::string_view::npos)
+            break;
+        start = comma + 1;
+    }
+    if (n != 4)
+        return quote(s) + " has " + std::to_string(n) + " numbers (expected x,y,w,h)";
+    out = gentrack_rect{v[0], v[1], v[2], v[3]};
+    return {};
+}
+
+std::string valid_keys()
+{
+    std::string s;
+    for (const ConfigField &f : kFields) {
+        if (!s.empty())
+            s += ", ";
+        s += f.name;
+    }
+    return s;
+}
+
+bool same_ignoring_case(std::string_view a, std::string_view b)
+{
+    if (a.size() != b.size())
+        return false;
+    for (std::size_t i = 0; i < a.size(); i++) {
+        const char x = static_cast<char>(a[i] >= 'A' && a[i] <= 'Z' ? a[i] - 'A' + 'a' : a[i]);
+        const char y = static_cast<char>(b[i] >= 'A' && b[i] <= 'Z' ? b[i] - 'A' + 'a' : b[i]);
+        if (x != y)
+            return false;
+    }
+    return true;
+}
+
+// Sets one field of cfg; prefix is "path:line: " or "origin: ".
+void set_field(std::string_view key, std::string_view value, gentrack_config &cfg, const std::string &prefix)
+{
+    const ConfigField *field = nullptr;
+    for (const ConfigField &f : kFields)
+        if (key == f.name)
+            field = &f;
+    if (!field) {
+        std::string msg = prefix + "unknown key " + quote(key);
+        for (const ConfigField &f : kFields)
+            if (same_ignoring_case(key, f.name)) {
+                msg += std::string("; did you mean '") + f.name + "'?";
+                break;
+            }
+        throw ToolError(msg + "; valid keys: " + valid_keys());
+    }
+    unsigned char *base = reinterpret_cast<unsigned char *>(&cfg) + field->offset;
+    std::string err;
+    switch (field->type) {
+    case FieldType::U32: {
+        uint64_t v = 0;
+        err = parse_unsigned(value, UINT32_MAX, v);
+        if (err.empty()) {
+            const uint32_t u = static_cast<uint32_t>(v);
+            std::memcpy(base, &u, sizeof u);
+        }
+        break;
+    }
+    case FieldType::U64: {
+        uint64_t v = 0;
+        err = parse_unsigned(value, UINT64_MAX, v);
+        if (err.empty())
+            std::memcpy(base, &v, sizeof v);
+        break;
+    }
+    case FieldType::F32: {
+        float v = 0.0f;
+        err = parse_float(value, v);
+        if (err.empty())
+            std::memcpy(base, &v, sizeof v);
+        break;
+    }
+    case FieldType::RECT: {
+        gentrack_rect r{};
+        err = parse_rect(value, r);
+        if (err.empty()) {
+            std::memcpy(base, &r, sizeof r);
+            const uint32_t k =
+                static_cast<uint32_t>((field->offset - offsetof(gentrack_config, entrances)) / sizeof(gentrack_rect));
+            cfg.n_entrances = std::max(cfg.n_entrances, k + 1);
+        }
+        break;
+    }
+    }
+    if (!err.empty())
+        throw ToolError(prefix + "bad value for " + field->name + ": " + err);
+}
+
+std::string format_value(const gentrack_config &cfg, const ConfigField &f)
+{
+    const unsigned char *base = reinterpret_cast<const unsigned char *>(&cfg) + f.offset;
+    char buf[128];
+    char *p = buf;
+    char *const end = buf + sizeof buf;
+    auto put_float = [&](float v) { p = std::to_chars(p, end, v).ptr; }; // shortest exact form
+    switch (f.type) {
+    case FieldType::U32: {
+        uint32_t v;
+        std::memcpy(&v, base, sizeof v);
+        p = std::to_chars(p, end, v).ptr;
+        break;
+    }
+    case FieldType::U64: {
+        uint64_t v;
+        std::memcpy(&v, base, sizeof v);
+        p = std::to_chars(p, end, v).ptr;
+        break;
+    }
+    case FieldType::F32: {
+        float v;
+        std::memcpy(&v, base, sizeof v);
+        put_float(v);
+        break;
+    }
+    case FieldType::RECT: {
+        gentrack_rect r;
+        std::memcpy(&r, base, sizeof r);
+        const float parts[4] = {r.x, r.y, r.w, r.h};
+        for (int i = 0; i < 4; i++) {
+            if (i)
+                *p++ = ',';
+            put_float(parts[i]);
+        }
+        break;
+    }
+    }
+    return std::string(buf, static_cast<std::size_t>(p - buf));
+}
+
+} // namespace
+
+const std::vector<ConfigField> &config_fields()
+{
+    static const std::vector<ConfigField> fields(std::begin(kFields), std::end(kFields));
+    return fields;
+}
+
+void check_config(const gentrack_config &cfg, const std::string &origin)
+{
+    const gentrack_status st = gentrack_config_validate(&cfg);
+    if (st != GENTRACK_OK)
+        throw ToolError(origin + ": " + gentrack_strerror(st));
+}
+
+void apply_config_string(const std::string &key, const std::string &value, gentrack_config &cfg,
+                         const std::string &origin)
+{
+    gentrack_config next = cfg;
+    set_field(trim(key), trim(value), next, origin + ": ");
+    cfg = next;
+}
+
+void apply_config_file(const std::string &path, gentrack_config &cfg)
+{
+    const std::vector<std::string> lines = read_text_lines(path);
+    gentrack_config next = cfg;
+    for (std::size_t i = 0; i < lines.size(); i++) {
+        const std::string prefix = path + ":" + std::to_string(i + 1) + ": ";
+        const std::string_view text = trim(lines[i]);
+        if (text.empty() || text[0] == '#' || text[0] == ';')
+            continue;
+        const std::size_t eq = text.find('=');
+        if (eq == std::string_view::npos)
+            throw ToolError(prefix + "expected 'key = value', got " + quote(text));
+        const std::string_view key = trim(text.substr(0, eq));
+        if (key.empty())
+            throw ToolError(prefix + "missing key before '='");
+        std::string_view value = text.substr(eq + 1);
+        value = trim(value.substr(0, value.find_first_of("#;")));
+        set_field(key, value, next, prefix);
+    }
+    check_config(next, path);
+    cfg = next;
+}
+
+std::string format_config(const gentrack_config &cfg)
+{
+    std::size_t key_width = 0;
+    std::vector<std::string> values;
+    for (const ConfigField &f : kFields) {
+        key_width = std::max(key_width, std::strlen(f.name));
+        values.push_back(format_value(cfg, f));
+    }
+    constexpr std::size_t value_width = 12;
+    std::string out = std::string("# gentrack ") + gentrack_version() +
+                      " configuration: key = value, '#' starts a comment\n";
+    for (std::size_t i = 0; i < values.size(); i++) {
+        const ConfigField &f = kFields[i];
+        std::string line = f.name;
+        line.append(key_width - line.size(), ' ');
+        line += " = " + values[i];
+        line.append(values[i].size() < value_width ? value_width - values[i].size() : 0, ' ');
+        line += "  # ";
+        line += f.description;
+        if (f.type == FieldType::RECT) {
+            const std::size_t k = (f.offset - offsetof(gentrack_config, entrances)) / sizeof(gentrack_rect);
+            if (k >= cfg.n_entrances)
+                line += " (unused: n_entrances = " + std::to_string(cfg.n_entrances) + ")";
+        }
+        out += line + "\n";
+    }
+    return out;
+}
+
+} // namespace gtk

@@ -1,0 +1,405 @@
+// gentrack-demo: runs the tracker on a MOTChallenge sequence folder and writes
+// MOTChallenge results, optionally an annotated video. All file I/O, OpenCV and
+// HoG live here; the library only sees detections and descriptors.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "config_file.hpp"
+#include "gentrack/gentrack.h"
+#include "hog.hpp"
+#include "mot_io.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const char *kUsage =
+    "usage: gentrack-demo --seq DIR --out FILE [options]\n"
+    "\n"
+    "Tracks a MOTChallenge sequence folder (seqinfo.ini, det/det.txt, optional img1/)\n"
+    "and writes MOTChallenge results: frame,id,x,y,w,h,conf,-1,-1,-1 (confirmed tracks).\n"
+    "\n"
+    "  --seq DIR        sequence folder\n"
+    "  --out FILE       results file (written as FILE.partial, renamed when complete)\n"
+    "  --det FILE       detections instead of DIR/det/det.txt\n"
+    "  --video FILE     annotated video (.mp4 or .avi); blank canvas without img1/\n"
+    "  --assoc MODE     association mode: global (default)\n"
+    "  --seed N         PRNG seed (default: the library's)\n"
+    "  --config FILE    library parameters, key = value (see --print-config)\n"
+    "  --frames A:B     only frames A..B (1-based, inclusive; A: or :B allowed)\n"
+    "  --no-appearance  ignore img1/ and track on motion alone\n"
+    "  --hog KIND       integral (default): per-frame integral orientation histograms;\n"
+    "                   opencv: cv::HOGDescriptor per box (the slow reference, to compare)\n"
+    "  --show           show the annotated frames in a window\n"
+    "  --print-config   print the effective configuration and exit\n"
+    "  --quiet          no progress bar or summary\n"
+    "  --help           this text\n";
+
+struct Options {
+    std::string seq, out, det, video, assoc = "global", config;
+    bool have_seed = false;
+    uint64_t seed = 0;
+    int first = 1, last = 0;  // last 0 = to the end
+    bool show = false, print_config = false, quiet = false, no_appearance = false;
+    bool opencv_hog = false;
+};
+
+[[noreturn]] void die(const std::string &msg)
+{
+    std::cerr << "gentrack-demo: " << msg << "\n";
+    std::exit(2);
+}
+
+uint64_t parse_u64(const std::string &flag, const std::string &v)
+{
+    char *end = nullptr;
+    errno = 0;
+    unsigned long long x = std::strtoull(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || errno != 0 || v[0] == '-')
+        die(flag + " needs a non-negative integer, got '" + v + "'");
+    return x;
+}
+
+void parse_frames(const std::string &v, Options &o)
+{
+    const auto colon = v.find(':');
+    if (colon == std::string::npos)
+        die("--frames needs A:B, got '" + v + "'");
+    const std::string a = v.substr(0, colon), b = v.substr(colon + 1);
+    o.first = a.empty() ? 1 : (int)parse_u64("--frames", a);
+    o.last = b.empty() ? 0 : (int)parse_u64("--frames", b);
+    if (o.first < 1 || (o.last != 0 && o.last < o.first))
+        die("--frames A:B needs 1 <= A <= B, got '" + v + "'");
+}
+
+Options parse_args(int argc, char **argv)
+{
+    Options o;
+    for (int i = 1; i < argc; i++) {
+        const std::string a = argv[i];
+        auto value = [&](void) -> std::string {
+            if (i + 1 >= argc)
+                die(a + " needs a value");
+            return argv[++i];
+        };
+        if (a == "--help" || a == "-h") {
+            std::cout << kUsage;
+            std::exit(0);
+        } else if (a == "--seq") o.seq = value();
+        else if (a == "--out") o.out = value();
+        else if (a == "--det") o.det = value();
+        else if (a == "--video") o.video = value();
+        else if (a == "--assoc") o.assoc = value();
+        else if (a == "--config") o.config = value();
+        else if (a == "--seed") { o.seed = parse_u64(a, value()); o.have_seed = true; }
+        else if (a == "--frames") parse_frames(value(), o);
+        else if (a == "--show") o.show = true;
+        else if (a == "--print-config") o.print_config = true;
+        else if (a == "--quiet") o.quiet = true;
+        else if (a == "--no-appearance") o.no_appearance = true;
+        else if (a == "--hog") {
+            const std::string k = value();
+            if (k != "integral" && k != "opencv")
+                die("--hog: unknown kind '" + k + "'; available: integral, opencv");
+            o.opencv_hog = k == "opencv";
+        }
+        else die("unknown option '" + a + "' (see --help)");
+    }
+    if (o.seq.empty())
+        die("--seq DIR is required (see --help)");
+    if (o.out.empty() && !o.print_config)
+        die("--out FILE is required (see --help)");
+    if (o.assoc != "global")
+        die("--assoc: unknown mode '" + o.assoc + "'; available: global");
+    return o;
+}
+
+// Appearance: HoG descriptors for the library's callback, one integral
+// histogram set per frame.
+struct Appearance {
+    gtk::IntegralHog hog;
+    bool opencv = false;    // cv::HOGDescriptor per box instead
+    cv::Mat frame;          // the current frame, for the opencv path
+    double seconds = 0.0;
+    uint64_t boxes = 0;
+    int length() const { return opencv ? gtk::cv_hog_length() : hog.length(); }
+};
+
+int describe_cb(void *user, const gentrack_rect *boxes, uint32_t n, float *out)
+{
+    auto *a = static_cast<Appearance *>(user);
+    const auto t0 = Clock::now();
+    if (a->opencv) {
+        const int len = a->length();
+        for (uint32_t i = 0; i < n; i++)
+            gtk::cv_hog_describe(a->frame, boxes[i].x, boxes[i].y, boxes[i].w, boxes[i].h, out + (size_t)i * len);
+    } else {
+        a->hog.describe_batch(boxes, n, out);
+    }
+    a->seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    a->boxes += n;
+    return 0;
+}
+
+cv::Scalar id_colour(uint32_t id)
+{
+    // golden-ratio hues: neighbouring ids get distinct colours
+    const double h = std::fmod(id * 0.618033988749895, 1.0) * 180.0;
+    cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(h, 200, 255)), bgr;
+    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+    return cv::Scalar(c[0], c[1], c[2]);
+}
+
+void dashed_rect(cv::Mat &img, cv::Rect r, cv::Scalar c)
+{
+    const int dash = 8;
+    auto line = [&](cv::Point a, cv::Point b) {
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        for (double s = 0; s < len; s += 2 * dash) {
+            const double e = std::min(len, s + dash);
+            cv::line(img, a + (b - a) * (s / len), a + (b - a) * (e / len), c, 2);
+        }
+    };
+    line(r.tl(), {r.x + r.width, r.y});
+    line({r.x + r.width, r.y}, r.br());
+    line(r.br(), {r.x, r.y + r.height});
+    line({r.x, r.y + r.height}, r.tl());
+}
+
+void annotate(cv::Mat &img, const gentrack_result &res, int frame, double ms)
+{
+    for (uint32_t i = 0; i < res.n_tracks; i++) {
+        const gentrack_track &t = res.tracks[i];
+        if (!t.confirmed)
+            continue;
+        const cv::Rect r((int)std::lround(t.x), (int)std::lround(t.y), (int)std::lround(t.w),
+                         (int)std::lround(t.h));
+        const cv::Scalar c = id_colour(t.id);
+        if (t.kind == GENTRACK_TRACK_WEAK)
+            dashed_rect(img, r, c);
+        else
+            cv::rectangle(img, r, c, 2);
+        cv::putText(img, std::to_string(t.id), {r.x, std::max(12, r.y - 4)}, cv::FONT_HERSHEY_SIMPLEX,
+                    0.6, c, 2);
+    }
+    char text[128];
+    std::snprintf(text, sizeof text, "frame %d  tracker %.2f ms  tracks %u", frame, ms, res.n_tracks);
+    cv::putText(img, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8, {0, 0, 0}, 4);
+    cv::putText(img, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8, {255, 255, 255}, 2);
+}
+
+struct Progress {
+    bool enabled;
+    Clock::time_point start = Clock::now();
+    int total;
+    void update(int done)
+    {
+        if (!enabled || (done % 5 != 0 && done != total))
+            return;
+        const double el = std::chrono::duration<double>(Clock::now() - start).count();
+        const double fps = el > 0 ? done / el : 0.0;
+        const double eta = fps > 0 ? (total - done) / fps : 0.0;
+        const int width = 30, fill = total > 0 ? (int)((double)done / total * width) : width;
+        std::fprintf(stderr, "\r[%.*s%*s] %d/%d frames  %.1f fps  ETA %.0fs ", fill,
+                     "##############################", width - fill, "", done, total, fps, eta);
+        if (done == total)
+            std::fprintf(stderr, "\n");
+    }
+};
+
+double percentile(std::vector<double> v, double q)
+{
+    if (v.empty())
+        return 0.0;
+    std::sort(v.begin(), v.end());
+    const size_t k = (size_t)std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5));
+    return v[k];
+}
+
+int run(const Options &o)
+{
+    const auto io0 = Clock::now();
+    const fs::path seqdir(o.seq);
+    const gtk::SeqInfo seq = gtk::read_seqinfo((seqdir / "seqinfo.ini").string());
+    const std::string det_path = o.det.empty() ? (seqdir / "det" / "det.txt").string() : o.det;
+    const gtk::DetFile dets = gtk::read_detections(det_path, seq);
+    for (const auto &w : dets.warnings)
+        std::cerr << "gentrack-demo: warning: " << w << "\n";
+    const auto frames = gtk::by_frame(dets, seq.seq_length);
+    double io_seconds = std::chrono::duration<double>(Clock::now() - io0).count();
+
+    const fs::path imgdir = seqdir / seq.im_dir;
+    const bool have_images = fs::is_directory(imgdir);
+    const bool appearance = have_images && !o.no_appearance;
+
+    gentrack_config cfg;
+    gentrack_config_default(&cfg);
+    cfg.image_width = (uint32_t)seq.width;
+    cfg.image_height = (uint32_t)seq.height;
+    Appearance app;
+    app.opencv = o.opencv_hog;
+    if (appearance)
+        cfg.descriptor_len = (uint32_t)app.length();
+    if (o.have_seed)
+        cfg.seed = o.seed;
+    if (!o.config.empty())
+        gtk::apply_config_file(o.config, cfg);
+    if (o.print_config) {
+        std::cout << gtk::format_config(cfg);
+        return 0;
+    }
+    if (gentrack_status st = gentrack_config_validate(&cfg); st != GENTRACK_OK)
+        die(std::string("configuration: ") + gentrack_strerror(st));
+    if ((uint32_t)dets.max_per_frame > cfg.max_detections)
+        std::cerr << "gentrack-demo: warning: up to " << dets.max_per_frame
+                  << " detections in a frame but max_detections = " << cfg.max_detections
+                  << "; the tracker keeps the most confident and counts the rest\n";
+
+    const size_t need = gentrack_mem_size(&cfg);
+    std::vector<uint64_t> arena((need + 7) / 8);
+    gentrack_tracker *trk = nullptr;
+    if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)
+        die(std::string("gentrack_init: ") + gentrack_strerror(st));
+    if (appearance)
+        gentrack_set_appearance(trk, describe_cb, &app);
+    if (!o.quiet)
+        std::cerr << "gentrack-demo: " << seq.name << ", " << seq.seq_length << " frames " << seq.width << "x"
+                  << seq.height << ", " << dets.rows.size() << " detections; "
+                  << (appearance ? std::string(app.opencv ? "cv::HOGDescriptor" : "HoG") + " appearance from " + imgdir.string()
+                                 : std::string(have_images ? "motion only (--no-appearance)"
+                                                           : "no img1/ folder: running on motion alone"))
+                  << "\n";
+
+    const int first = o.first, last = o.last == 0 ? seq.seq_length : std::min(o.last, seq.seq_length);
+    if (first > last)
+        die("--frames selects no frame of this " + std::to_string(seq.seq_length) + "-frame sequence");
+
+    gtk::ResultsWriter writer(o.out);
+    cv::VideoWriter video;
+    if (!o.video.empty()) {
+        const bool avi = fs::path(o.video).extension() == ".avi";
+        const int fourcc = avi ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+        if (fs::path(o.video).has_parent_path())
+            fs::create_directories(fs::path(o.video).parent_path());
+        if (!video.open(o.video, fourcc, seq.frame_rate, cv::Size(seq.width, seq.height)))
+            die("cannot open video writer for '" + o.video + "'");
+    }
+
+    Progress progress{!o.quiet && isatty(STDERR_FILENO), Clock::now(), last - first + 1};
+    std::vector<double> step_ms;
+    std::set<uint32_t> ids_born, ids_confirmed, ids_reported;
+    uint64_t dropped = 0, rejected = 0, refused = 0;
+    cv::Mat img;
+    for (int f = first; f <= last; f++) {
+        const auto &fd = frames[(size_t)f - 1];
+        if (appearance || video.isOpened() || o.show) {
+            const auto t0 = Clock::now();
+            char name[32];
+            std::snprintf(name, sizeof name, "%06d", f);
+            const fs::path p = imgdir / (std::string(name) + seq.im_ext);
+            img = have_images ? cv::imread(p.string(), cv::IMREAD_COLOR) : cv::Mat();
+            if (have_images && img.empty())
+                die("cannot read image '" + p.string() + "'");
+            if (!have_images)
+                img = cv::Mat(seq.height, seq.width, CV_8UC3, cv::Scalar(40, 40, 40));
+            io_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+            if (appearance) {
+                const auto h0 = Clock::now();
+                if (app.opencv)
+                    app.frame = img;
+                else
+                    app.hog.set_frame(img);
+                app.seconds += std::chrono::duration<double>(Clock::now() - h0).count();
+            }
+        }
+        gentrack_result res;
+        const double hog_before = app.seconds;
+        const auto t0 = Clock::now();
+        const gentrack_status st = gentrack_step(trk, fd.data(), (uint32_t)fd.size(), (uint32_t)f, &res);
+        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() -
+                          (app.seconds - hog_before) * 1e3;
+        if (st != GENTRACK_OK)
+            die("frame " + std::to_string(f) + ": gentrack_step: " + gentrack_strerror(st));
+        step_ms.push_back(ms);
+        dropped += res.counters.detections_dropped;
+        rejected += res.counters.detections_rejected;
+        refused += res.counters.births_refused;
+        for (uint32_t i = 0; i < res.n_events; i++) {
+            if (res.events[i].kind == GENTRACK_EVENT_BORN)
+                ids_born.insert(res.events[i].id);
+            if (res.events[i].kind == GENTRACK_EVENT_CONFIRMED)
+                ids_confirmed.insert(res.events[i].id);
+        }
+        for (uint32_t i = 0; i < res.n_tracks; i++)
+            if (res.tracks[i].reported) {
+                writer.write(f, res.tracks[i]);
+                ids_reported.insert(res.tracks[i].id);
+            }
+        if (video.isOpened() || o.show) {
+            const auto v0 = Clock::now();
+            annotate(img, res, f, ms);
+            if (video.isOpened())
+                video.write(img);
+            if (o.show) {
+                cv::imshow("gentrack-demo", img);
+                if ((cv::waitKey(1) & 0xff) == 27)
+                    break;
+            }
+            io_seconds += std::chrono::duration<double>(Clock::now() - v0).count();
+        }
+        progress.update(f - first + 1);
+    }
+    writer.commit();
+    if (video.isOpened())
+        video.release();
+
+    if (!o.quiet) {
+        gentrack_diagnostics diag;
+        gentrack_get_diagnostics(trk, &diag);
+        std::fprintf(stderr,
+                     "frames %zu | tracks born %zu, confirmed %zu, ids in results %zu\n"
+                     "tracker %.3f ms/frame median, %.3f p90 (without HoG) | HoG %.1f s (%llu boxes) | I/O %.1f s\n"
+                     "arena %zu bytes | detections rejected %llu, dropped %llu | births refused %llu\n"
+                     "results: %s%s%s\n",
+                     step_ms.size(), ids_born.size(), ids_confirmed.size(), ids_reported.size(),
+                     percentile(step_ms, 0.5), percentile(step_ms, 0.9), app.seconds,
+                     (unsigned long long)app.boxes, io_seconds, diag.arena_bytes,
+                     (unsigned long long)rejected, (unsigned long long)dropped, (unsigned long long)refused,
+                     o.out.c_str(), o.video.empty() ? "" : "  video: ", o.video.c_str());
+    }
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    const Options o = parse_args(argc, argv);
+    try {
+        return run(o);
+    } catch (const std::exception &e) {
+        std::cerr << "gentrack-demo: " << e.what() << "\n";
+        return 1;
+    }
+}
