@@ -1,5 +1,6 @@
 #include "associate.h"
 
+#include <float.h>
 #include <math.h>
 
 #include "assign.h"
@@ -148,4 +149,187 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
     for (i = 0; i < N; i++)
         if (sc->uf[i] == i && sc->next[i] != UINT32_MAX)
             solve_component(cfg, tr, p, d, sc, sc->head[i], ctr);
+}
+
+/* Stage 2: the eq.12 mask and the eq.5 costs of the valid pairs of every
+ * cluster, stored sparse. Each track is in one cluster, so every valid pair
+ * is costed exactly once. */
+static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr, const gentrack_particles *p,
+                          const gentrack_dets *d, const gentrack_clusters *cl, gentrack_assoc_scratch *sc,
+                          gentrack_counters *ctr)
+{
+    uint32_t c, a, b, n = 0;
+    for (c = 0; c < cl->n; c++) {
+        const uint32_t *rows = &cl->trk_idx[cl->trk_off[c]], *cols = &cl->det_idx[cl->det_off[c]];
+        const uint32_t nr = cl->trk_off[c + 1] - cl->trk_off[c], nc = cl->det_n[c];
+        sc->pair_off[c] = n;
+        ctr->mask_tests += nr * nc;
+        for (a = 0; a < nr; a++) {
+            const uint32_t t = rows[a];
+            for (b = 0; b < nc; b++) {
+                const uint32_t k = cols[b];
+                if (!gentrack_pair_valid(cfg, &tr->pred[t], &d->box[k]))
+                    continue;
+                sc->pairs[n].row = (uint16_t)a;
+                sc->pairs[n].col = (uint16_t)b;
+                sc->pairs[n].cost = gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]);
+                n++;
+            }
+        }
+        ctr->cost_evaluations += n - sc->pair_off[c];
+    }
+    sc->pair_off[cl->n] = n;
+}
+
+/* The slot of cluster c in detection k's cluster list. */
+static uint32_t det_slot(const gentrack_clusters *cl, uint32_t k, uint32_t c)
+{
+    const uint32_t *row = &cl->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS];
+    uint32_t i;
+    for (i = 0; i + 1 < cl->det_ncl[k]; i++)
+        if (row[i] == c)
+            return i;
+    return i;
+}
+
+/*
+ * Stage 3: representative cost of each shared detection in each of its
+ * clusters. A track X is the detection's best match in a cluster when the
+ * detection is X's unique lowest-cost detection there and X is among the
+ * detection's shared_top_n lowest-cost tracks (all valid tracks when 0; with
+ * 1 this is the direct mutual lowest cost). The representative cost is the
+ * lowest such cost, or FLT_MAX when no track qualifies. The detection stays in
+ * the cluster with the lowest representative cost (then the lowest plain cost,
+ * then the lowest cluster index) and is forbidden in the others.
+ */
+static void resolve_shared(const gentrack_config *cfg, const gentrack_dets *d, const gentrack_clusters *cl,
+                           gentrack_assoc_scratch *sc)
+{
+    uint32_t c, k, e, i;
+    for (k = 0; k < d->n; k++) {
+        sc->keep[k] = cl->det_ncl[k] > 0 ? cl->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS] : UINT32_MAX;
+        for (i = 0; i < GENTRACK_MAX_DET_CLUSTERS; i++) {
+            sc->rep[(size_t)k * GENTRACK_MAX_DET_CLUSTERS + i] = FLT_MAX;
+            sc->plain[(size_t)k * GENTRACK_MAX_DET_CLUSTERS + i] = FLT_MAX;
+        }
+    }
+    for (c = 0; c < cl->n; c++) {
+        const uint32_t nr = cl->trk_off[c + 1] - cl->trk_off[c];
+        const uint32_t *cols = &cl->det_idx[cl->det_off[c]];
+        const gentrack_pair *pr = &sc->pairs[sc->pair_off[c]];
+        const uint32_t np = sc->pair_off[c + 1] - sc->pair_off[c];
+        for (i = 0; i < nr; i++) {
+            sc->rowmin[i] = FLT_MAX;
+            sc->rowarg[i] = -1;
+        }
+        for (e = 0; e < np; e++) {
+            if (pr[e].cost < sc->rowmin[pr[e].row]) {
+                sc->rowmin[pr[e].row] = pr[e].cost;
+                sc->rowarg[pr[e].row] = pr[e].col;
+            } else if (pr[e].cost == sc->rowmin[pr[e].row]) {
+                sc->rowarg[pr[e].row] = -2; /* a tie is not a unique best */
+            }
+        }
+        for (e = 0; e < np; e++) {
+            const uint32_t kk = cols[pr[e].col];
+            float *rep, *plain;
+            if (cl->det_ncl[kk] < 2)
+                continue;
+            rep = &sc->rep[(size_t)kk * GENTRACK_MAX_DET_CLUSTERS + det_slot(cl, kk, c)];
+            plain = &sc->plain[(size_t)kk * GENTRACK_MAX_DET_CLUSTERS + det_slot(cl, kk, c)];
+            if (pr[e].cost < *plain)
+                *plain = pr[e].cost;
+            if (sc->rowarg[pr[e].row] != (int32_t)pr[e].col || !(pr[e].cost < *rep))
+                continue;
+            if (cfg->shared_top_n > 0) {
+                /* rank of this track among the detection's valid tracks */
+                uint32_t better = 0, f;
+                for (f = 0; f < np; f++)
+                    if (pr[f].col == pr[e].col && pr[f].cost < pr[e].cost)
+                        better++;
+                if (better >= cfg->shared_top_n)
+                    continue;
+            }
+            *rep = pr[e].cost;
+        }
+    }
+    for (k = 0; k < d->n; k++) {
+        const uint32_t *row = &cl->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS];
+        const float *rep = &sc->rep[(size_t)k * GENTRACK_MAX_DET_CLUSTERS];
+        const float *plain = &sc->plain[(size_t)k * GENTRACK_MAX_DET_CLUSTERS];
+        uint32_t best = 0;
+        if (cl->det_ncl[k] < 2)
+            continue;
+        for (i = 1; i < cl->det_ncl[k]; i++)
+            if (rep[i] < rep[best] || (rep[i] == rep[best] && (plain[i] < plain[best] ||
+                                                              (plain[i] == plain[best] && row[i] < row[best]))))
+                best = i;
+        sc->keep[k] = row[best];
+    }
+}
+
+void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *tr,
+                                  const gentrack_particles *p, gentrack_dets *d, gentrack_clusters *cl,
+                                  gentrack_assoc_scratch *sc, gentrack_counters *ctr)
+{
+    uint32_t c, i, j, e;
+
+    for (i = 0; i < tr->n; i++)
+        tr->det[i] = -1;
+    for (j = 0; j < d->n; j++)
+        d->track[j] = -1;
+    cluster_costs(cfg, tr, p, d, cl, sc, ctr);
+    resolve_shared(cfg, d, cl, sc);
+    /* stage 4: one assignment per cluster on its final local costs */
+    for (c = 0; c < cl->n; c++) {
+        const uint32_t *rows = &cl->trk_idx[cl->trk_off[c]], *cols = &cl->det_idx[cl->det_off[c]];
+        const uint32_t nr = cl->trk_off[c + 1] - cl->trk_off[c], nc = cl->det_n[c];
+        const gentrack_pair *pr = &sc->pairs[sc->pair_off[c]];
+        const uint32_t np = sc->pair_off[c + 1] - sc->pair_off[c];
+        gentrack_cluster *o = &cl->out[c];
+        gentrack_assign_result res;
+        uint32_t kept = 0;
+
+        for (j = 0; j < nc; j++)
+            kept += sc->keep[cols[j]] == c;
+        o->id = c + 1u;
+        o->n_tracks = nr;
+        o->n_detections = kept;
+        o->split = cl->split[c];
+        {
+            float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+            for (i = 0; i < nr; i++) {
+                const gentrack_box *b = &tr->box[rows[i]];
+                x0 = fminf(x0, b->u - 0.5f * b->w);
+                y0 = fminf(y0, b->v - 0.5f * b->h);
+                x1 = fmaxf(x1, b->u + 0.5f * b->w);
+                y1 = fmaxf(y1, b->v + 0.5f * b->h);
+            }
+            o->x = x0;
+            o->y = y0;
+            o->w = x1 - x0;
+            o->h = y1 - y0;
+        }
+        if (np == 0 || kept == 0)
+            continue;
+        for (i = 0; i < nr * nc; i++)
+            sc->cost[i] = INFINITY;
+        for (e = 0; e < np; e++)
+            if (sc->keep[cols[pr[e].col]] == c)
+                sc->cost[(size_t)pr[e].row * nc + pr[e].col] = pr[e].cost;
+        ctr->problems++;
+        if (nr > ctr->largest_problem)
+            ctr->largest_problem = nr;
+        if (nc > ctr->largest_problem)
+            ctr->largest_problem = nc;
+        if (gentrack_assign_solve(sc->cost, NULL, nr, nc, nc, cfg->cost_ceiling, sc->ws, sc->ws_size,
+                                  sc->row_to_col, NULL, &res) != GENTRACK_OK)
+            continue; /* unreachable: nr, nc <= K */
+        for (i = 0; i < nr; i++)
+            if (sc->row_to_col[i] >= 0) {
+                const uint32_t t = rows[i], k = cols[sc->row_to_col[i]];
+                tr->det[t] = (int32_t)k;
+                d->track[k] = (int32_t)t;
+            }
+    }
 }

@@ -11,8 +11,15 @@
 #ifndef GENTRACK_ASSOCIATE_H
 #define GENTRACK_ASSOCIATE_H
 
+#include "cluster.h"
 #include "gentrack/gentrack.h"
 #include "state.h"
+
+/* One valid pair of a cluster, local indices (eq.12 passed, eq.5 cost). */
+typedef struct gentrack_pair {
+    uint16_t row, col;
+    float cost;
+} gentrack_pair;
 
 typedef struct gentrack_assoc_scratch {
     uint32_t *uf;           /* union-find over tracks then detections, T + D */
@@ -24,8 +31,24 @@ typedef struct gentrack_assoc_scratch {
     float *cost;            /* K * K */
     void *ws;               /* solver workspace for K x K */
     size_t ws_size;
-    uint32_t K;             /* solver_capacity */
+    uint32_t K;             /* largest problem side: solver_capacity, or max(T, D) in global mode */
+    /* clustered modes only (NULL in global mode) */
+    gentrack_pair *pairs;   /* T * solver_capacity: the sparse valid pairs of every cluster */
+    uint32_t *pair_off;     /* T + 1: pairs of cluster c start at pairs[pair_off[c]] */
+    float *rowmin;          /* solver_capacity: lowest cost of each local track */
+    int32_t *rowarg;        /* solver_capacity: its detection, -2 when not unique */
+    float *rep;             /* D * GENTRACK_MAX_DET_CLUSTERS: representative costs */
+    float *plain;           /* the same: lowest plain cost of the detection in that cluster */
+    uint32_t *keep;         /* D: the cluster a detection stays in */
 } gentrack_assoc_scratch;
+
+/* Cluster-aware association (section 2.2, stages 2-4) over the clusters of
+ * gentrack_cluster_build: eq.12 mask and sparse eq.5 costs per cluster,
+ * shared detections resolved by representative costs, one assignment per
+ * cluster. Fills tr->det, d->track, the cluster summaries and counters. */
+void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *tr,
+                                  const gentrack_particles *p, gentrack_dets *d, gentrack_clusters *cl,
+                                  gentrack_assoc_scratch *sc, gentrack_counters *ctr);
 
 /* Matches tracks to detections: fills tr->det and d->track (-1 unmatched)
  * and the association counters. */

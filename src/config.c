@@ -27,6 +27,10 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->max_age = 30;
     cfg->confirm_hits = 2;
     cfg->max_coast = 20;
+    cfg->assoc_mode = GENTRACK_ASSOC_AUTO;
+    cfg->region_cols = 3;
+    cfg->region_rows = 2;
+    cfg->shared_top_n = 0;
 
     cfg->eps_x = 0.05f;
     cfg->eps_v = 0.02f;
@@ -133,6 +137,9 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         return GENTRACK_ERR_CFG_CONFIRM_HITS;
     if (!in_range_u32(cfg->max_coast, 1, GENTRACK_MAX_AGE_LIMIT))
         return GENTRACK_ERR_CFG_MAX_COAST;
+    if (cfg->assoc_mode > GENTRACK_ASSOC_AUTO || !in_range_u32(cfg->region_cols, 1, 16) ||
+        !in_range_u32(cfg->region_rows, 1, 16) || cfg->shared_top_n > cfg->solver_capacity)
+        return GENTRACK_ERR_CFG_ASSOC_MODE;
 
     if (!finite_nonneg(cfg->eps_x) || !finite_nonneg(cfg->eps_v) || !finite_nonneg(cfg->umax_x) ||
         !finite_nonneg(cfg->umax_v) || !finite_nonneg(cfg->vmax) ||

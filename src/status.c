@@ -42,6 +42,8 @@ const char *gentrack_strerror(gentrack_status status)
     case GENTRACK_ERR_CFG_MAX_AGE: return "config: max_age must be in [1, GENTRACK_MAX_AGE_LIMIT]";
     case GENTRACK_ERR_CFG_CONFIRM_HITS: return "config: confirm_hits must be in [1, max_age]";
     case GENTRACK_ERR_CFG_MAX_COAST: return "config: max_coast must be in [1, GENTRACK_MAX_AGE_LIMIT]";
+    case GENTRACK_ERR_CFG_ASSOC_MODE:
+        return "config: assoc_mode must be a gentrack_assoc_mode, region_cols/rows in [1, 16], shared_top_n <= solver_capacity";
     case GENTRACK_ERR_CFG_SAMPLING:
         return "config: eq.1 needs eps_x, eps_v, umax_x, umax_v, vmax >= 0 and lambda_x + lambda_v = 1";
     case GENTRACK_ERR_CFG_PSO_WEIGHTS: return "config: eq.2 needs sigma_h, sigma_p, sigma_i >= 0 summing to 1";

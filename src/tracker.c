@@ -36,7 +36,10 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     gentrack_particles *p = &trk->particles;
     gentrack_dets *d = &trk->dets;
     gentrack_assoc_scratch *as = &trk->assoc;
-    size_t ws_size = gentrack_assign_workspace_size((uint32_t)K, (uint32_t)K);
+    gentrack_clusters *cl = &trk->clusters;
+    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
+    const size_t KA = global ? (T > D ? T : D) : K;
+    size_t ws_size = gentrack_assign_workspace_size((uint32_t)KA, (uint32_t)KA);
     int k;
 
     (void)GENTRACK_TAKE(l, gentrack_tracker, 1);
@@ -89,18 +92,46 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     d->has_desc = GENTRACK_TAKE(l, uint8_t, D);
     trk->det_heap = GENTRACK_TAKE(l, uint32_t, D);
 
-    as->K = (uint32_t)K;
-    as->uf = GENTRACK_TAKE(l, uint32_t, T + D);
-    as->next = GENTRACK_TAKE(l, uint32_t, T + D);
-    as->head = GENTRACK_TAKE(l, uint32_t, T + D);
-    as->rows = GENTRACK_TAKE(l, uint32_t, K);
-    as->cols = GENTRACK_TAKE(l, uint32_t, K);
-    as->row_to_col = GENTRACK_TAKE(l, int32_t, K);
-    as->cost = GENTRACK_TAKE(l, float, K * K);
+    /* global mode solves one masked problem, so its solver must take every
+     * track and every detection; the cluster modes need solver_capacity
+     * plus the sparse pair pool and the cluster tables */
+    as->K = (uint32_t)KA;
+    as->uf = global ? GENTRACK_TAKE(l, uint32_t, T + D) : NULL;
+    as->next = global ? GENTRACK_TAKE(l, uint32_t, T + D) : NULL;
+    as->head = global ? GENTRACK_TAKE(l, uint32_t, T + D) : NULL;
+    as->rows = GENTRACK_TAKE(l, uint32_t, KA);
+    as->cols = GENTRACK_TAKE(l, uint32_t, KA);
+    as->row_to_col = GENTRACK_TAKE(l, int32_t, KA);
+    as->cost = GENTRACK_TAKE(l, float, KA * KA);
     if (ws_size == 0)
         l->overflow = 1;
     as->ws = gentrack_layout_take(l, ws_size, 1);
     as->ws_size = ws_size;
+    as->pairs = global ? NULL : GENTRACK_TAKE(l, gentrack_pair, T * K);
+    as->pair_off = global ? NULL : GENTRACK_TAKE(l, uint32_t, T + 1);
+    as->rowmin = global ? NULL : GENTRACK_TAKE(l, float, K);
+    as->rowarg = global ? NULL : GENTRACK_TAKE(l, int32_t, K);
+    as->rep = global ? NULL : GENTRACK_TAKE(l, float, D * GENTRACK_MAX_DET_CLUSTERS);
+    as->plain = global ? NULL : GENTRACK_TAKE(l, float, D * GENTRACK_MAX_DET_CLUSTERS);
+    as->keep = global ? NULL : GENTRACK_TAKE(l, uint32_t, D);
+
+    cl->cap = (uint32_t)T;
+    cl->K = (uint32_t)K;
+    cl->trk_off = global ? NULL : GENTRACK_TAKE(l, uint32_t, T + 1);
+    cl->trk_idx = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    cl->det_off = global ? NULL : GENTRACK_TAKE(l, uint32_t, T + 1);
+    cl->det_n = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    cl->det_idx = global ? NULL : GENTRACK_TAKE(l, uint32_t, D * GENTRACK_MAX_DET_CLUSTERS);
+    cl->det_cl = global ? NULL : GENTRACK_TAKE(l, uint32_t, D * GENTRACK_MAX_DET_CLUSTERS);
+    cl->det_ncl = global ? NULL : GENTRACK_TAKE(l, uint8_t, D);
+    cl->rect = global ? NULL : GENTRACK_TAKE(l, float, 4 * T);
+    cl->label = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    cl->split = global ? NULL : GENTRACK_TAKE(l, uint8_t, T);
+    cl->first_part = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
+    cl->n_parts = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
+    cl->key = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    cl->coord = global ? NULL : GENTRACK_TAKE(l, float, T > D ? T : D);
+    cl->out = global ? NULL : GENTRACK_TAKE(l, gentrack_cluster, T);
 
     gentrack_grid_layout(l, &trk->grid, cfg->image_width, cfg->image_height, cfg->grid_cell);
     trk->remove = GENTRACK_TAKE(l, uint8_t, T);
@@ -212,10 +243,12 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
      * copied over first so the comparison covers pointers only */
     expect.tracks.n = trk->tracks.n;
     expect.dets.n = trk->dets.n;
+    expect.clusters.n = trk->clusters.n;
     if (memcmp(&expect.tracks, &trk->tracks, sizeof(expect.tracks)) != 0 ||
         memcmp(&expect.particles, &trk->particles, sizeof(expect.particles)) != 0 ||
         memcmp(&expect.dets, &trk->dets, sizeof(expect.dets)) != 0 ||
         memcmp(&expect.assoc, &trk->assoc, sizeof(expect.assoc)) != 0 ||
+        memcmp(&expect.clusters, &trk->clusters, sizeof(expect.clusters)) != 0 ||
         expect.grid.bits != trk->grid.bits || expect.grid.labels != trk->grid.labels ||
         expect.grid.parent != trk->grid.parent || expect.det_heap != trk->det_heap ||
         expect.remove != trk->remove || expect.boxes != trk->boxes ||
@@ -420,6 +453,7 @@ gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *d
     const gentrack_config *cfg;
     gentrack_counters ctr;
     gentrack_update_ctx uc;
+    uint32_t n_clusters = 0;
     int appearance;
 
     if (out)
@@ -451,7 +485,15 @@ gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *d
     if (trk->tracks.n > 0)
         refine_particles(trk, appearance, &ctr);
 
-    gentrack_associate_global(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->assoc, &ctr);
+    if (cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL) {
+        gentrack_associate_global(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->assoc, &ctr);
+    } else {
+        gentrack_cluster_build(cfg, &trk->grid, &trk->tracks, trk->tracks.cluster, &trk->dets, &trk->clusters,
+                               &ctr);
+        gentrack_associate_clustered(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->clusters,
+                                     &trk->assoc, &ctr);
+        n_clusters = trk->clusters.n;
+    }
 
     uc.cfg = cfg;
     uc.tr = &trk->tracks;
@@ -468,6 +510,8 @@ gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *d
     trk->frames++;
     trk->last_frame = frame;
     write_result(trk, frame, uc.n_events, out);
+    out->n_clusters = n_clusters;
+    out->clusters = n_clusters > 0 ? trk->clusters.out : NULL;
     out->counters = ctr;
     return GENTRACK_OK;
 }

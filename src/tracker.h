@@ -7,6 +7,7 @@
 
 #include "arena.h"
 #include "associate.h"
+#include "cluster.h"
 #include "gentrack/gentrack.h"
 #include "grid.h"
 #include "prng.h"
@@ -31,6 +32,7 @@ struct gentrack_tracker {
     gentrack_particles particles;
     gentrack_dets dets;
     gentrack_assoc_scratch assoc;
+    gentrack_clusters clusters;
     gentrack_grid grid;         /* eq.11 occupancy grid and labels */
     uint32_t *det_heap;         /* max_detections: top-confidence selection */
     uint8_t *remove;            /* max_targets */

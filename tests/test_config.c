@@ -80,6 +80,10 @@ static void test_capacities(void **state)
     EXPECT(confirm_hits, 0, GENTRACK_ERR_CFG_CONFIRM_HITS);
     EXPECT(confirm_hits, 31, GENTRACK_ERR_CFG_CONFIRM_HITS); /* > max_age 30 */
     EXPECT(max_coast, 0, GENTRACK_ERR_CFG_MAX_COAST);
+    EXPECT(assoc_mode, 4, GENTRACK_ERR_CFG_ASSOC_MODE);
+    EXPECT(region_cols, 0, GENTRACK_ERR_CFG_ASSOC_MODE);
+    EXPECT(region_rows, 17, GENTRACK_ERR_CFG_ASSOC_MODE);
+    EXPECT(shared_top_n, 129, GENTRACK_ERR_CFG_ASSOC_MODE); /* > solver_capacity 128 */
     EXPECT(max_coast, GENTRACK_MAX_AGE_LIMIT + 1, GENTRACK_ERR_CFG_MAX_COAST);
 }
 

@@ -299,8 +299,16 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
         const uint32_t T = tb->live_before, K = cfg->solver_capacity;
         assert_true(c->mask_tests <= T * nk);
         assert_true(c->largest_problem <= (T > nk ? T : nk));
-        assert_true(c->solver_overflows <= c->problems);
-        assert_int_equal(c->solver_overflows > 0, c->largest_problem > K);
+        if (cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL) {
+            /* one masked problem: the solver is sized for every track and detection */
+            assert_int_equal(c->solver_overflows, 0);
+            assert_int_equal(c->clusters, 0);
+            assert_int_equal(res->n_clusters, 0);
+        } else {
+            assert_true(c->largest_problem <= K);
+            assert_int_equal(res->n_clusters, c->clusters);
+            assert_true(c->clusters <= T);
+        }
         assert_true(c->appearance_failures <= c->appearance_calls);
         assert_true(c->appearance_calls <= cfg->pso_iterations + 2);
         if (T == 0 || nk == 0)
@@ -1326,10 +1334,14 @@ static void test_capacity(void **state)
     tb_close(&tb);
 }
 
-/* Assignment problems larger than solver_capacity are split or solved
- * greedily, and counted. */
+/* A cluster larger than solver_capacity is split spatially and counted; the
+ * group is still tracked whole, in every cluster mode. */
 static void test_solver_overflow(void **state)
 {
+    static const uint32_t modes[3] = {GENTRACK_ASSOC_CLUSTERED, GENTRACK_ASSOC_AUTO, GENTRACK_ASSOC_REGION};
+    uint32_t m;
+    (void)state;
+    for (m = 0; m < 3; m++) {
     gentrack_config cfg = cfg_small();
     scene_params p = params_640();
     scene sc;
@@ -1337,8 +1349,10 @@ static void test_solver_overflow(void **state)
     gentrack_result res;
     uint32_t f, nd, overflows = 0;
     tbox tb;
-    (void)state;
 
+    cfg.assoc_mode = modes[m];
+    cfg.region_cols = 1;
+    cfg.region_rows = 1;
     cfg.solver_capacity = 2;
     scene_init(&sc, 41, &p);
     /* a tight group walking together */
@@ -1349,11 +1363,12 @@ static void test_solver_overflow(void **state)
     for (f = 0; f < 60; f++) {
         scene_frame(&sc, f, d, &nd, NULL, NULL);
         tb_step(&tb, d, nd, f, &res);
-        overflows += res.counters.solver_overflows;
+        overflows += res.counters.clusters_split;
     }
     assert_true(overflows > 0);
     assert_int_equal(res.n_tracks, 6);
     tb_close(&tb);
+    }
 }
 
 /* ---- appearance callback --------------------------------------------------------- */

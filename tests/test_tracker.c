@@ -245,13 +245,16 @@ static void test_size_bound_and_monotone(void **state)
         c.image_height = pick(&seed, 16, 4096);
         c.grid_cell = pick(&seed, 4, 16);
         c.solver_capacity = pick(&seed, 1, 512);
+        c.assoc_mode = pick(&seed, 0, 3);
         if (gentrack_config_validate(&c) != GENTRACK_OK)
             continue; /* grids too large for 16-bit labels */
         need = gentrack_mem_size(&c);
         assert_true(need > 0);
         bound = GENTRACK_MEM_SIZE_BOUND(c.max_targets, c.max_detections, c.particles, c.history_len,
                                         c.descriptor_len, c.image_width, c.image_height, c.grid_cell,
-                                        c.solver_capacity);
+                                        c.assoc_mode == GENTRACK_ASSOC_GLOBAL
+                                            ? (c.max_targets > c.max_detections ? c.max_targets : c.max_detections)
+                                            : c.solver_capacity);
         assert_true(bound >= need);
         c.max_targets++;
         if (c.max_targets <= GENTRACK_MAX_TARGETS_LIMIT)

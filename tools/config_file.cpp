@@ -36,6 +36,10 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(U32, max_age, "maximum age (d_max, eq.7 and eq.10), frames"),
     GTK_FIELD(U32, confirm_hits, "matches before a track is reported (tentative stage)"),
     GTK_FIELD(U32, max_coast, "a weak track is removed after this many unmatched frames"),
+    GTK_FIELD(U32, assoc_mode, "association: 0 global, 1 clustered, 2 region, 3 auto"),
+    GTK_FIELD(U32, region_cols, "region mode (and auto's split): columns of the image split"),
+    GTK_FIELD(U32, region_rows, "region mode (and auto's split): rows of the image split"),
+    GTK_FIELD(U32, shared_top_n, "shared detections: tracks compared per cluster (0: all valid)"),
     // eq.1: random motion model
     GTK_FIELD(F32, eps_x, "eq.1 epsilon_X: state exploration gain"),
     GTK_FIELD(F32, eps_v, "eq.1 epsilon_V: velocity exploration gain"),

@@ -71,6 +71,8 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_MAX_AGE,       /* max_age not in [1, GENTRACK_MAX_AGE_LIMIT] */
     GENTRACK_ERR_CFG_CONFIRM_HITS,  /* confirm_hits not in [1, max_age] */
     GENTRACK_ERR_CFG_MAX_COAST,     /* max_coast not in [1, GENTRACK_MAX_AGE_LIMIT] */
+    GENTRACK_ERR_CFG_ASSOC_MODE,    /* assoc_mode unknown, region grid not in [1, 16] x [1, 16], or
+                                       shared_top_n > solver_capacity */
     /* configuration: weights and thresholds (each must be finite) */
     GENTRACK_ERR_CFG_SAMPLING,      /* eq.1: eps_x/eps_v/umax/vmax < 0, or lambda_x + lambda_v != 1 */
     GENTRACK_ERR_CFG_PSO_WEIGHTS,   /* eq.2: sigma_h + sigma_p + sigma_i != 1 or one is negative */
@@ -113,6 +115,16 @@ GENTRACK_API const char *gentrack_strerror(gentrack_status status);
 
 /* ---- configuration ---------------------------------------------------------- */
 
+/* Association modes (the paper's section 2.2). */
+typedef enum gentrack_assoc_mode {
+    GENTRACK_ASSOC_GLOBAL = 0,    /* one masked problem over all tracks and detections (solved
+                                     exactly per connected component of the valid-pair graph) */
+    GENTRACK_ASSOC_CLUSTERED = 1, /* occupancy grid clusters, sparse costs, shared detections,
+                                     one problem per cluster; an oversized cluster is bisected */
+    GENTRACK_ASSOC_REGION = 2,    /* clusters are the region_cols x region_rows image regions */
+    GENTRACK_ASSOC_AUTO = 3       /* clustered; an oversized cluster is split by the region grid */
+} gentrack_assoc_mode;
+
 /* An axis-aligned image rectangle in pixels (top-left x, y, width, height). */
 typedef struct gentrack_rect {
     float x, y, w, h;
@@ -137,6 +149,10 @@ typedef struct gentrack_config {
     uint32_t confirm_hits;      /* matches before a track is reported (tentative stage) */
     uint32_t max_coast;         /* a weak track is removed after this many unmatched frames,
                                    whatever eq.7 says (bounds its life when f_g is near 1) */
+    uint32_t assoc_mode;        /* gentrack_assoc_mode (section 2.2) */
+    uint32_t region_cols;       /* region mode (and auto's split): image split into cols x rows */
+    uint32_t region_rows;
+    uint32_t shared_top_n;      /* shared detections: tracks compared per cluster (0: all valid) */
 
     /* eq.1: random motion model */
     float eps_x;                /* epsilon_X: state exploration gain */
@@ -215,15 +231,17 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
  *   static uint64_t arena[GENTRACK_MEM_SIZE_BOUND(32, 64, 16, 16, 0, 640, 480, 8, 64) / 8];
  *
  * T max_targets, D max_detections, S particles, H history_len, A descriptor_len,
- * W, HI image size, C grid_cell, K solver_capacity. The bound holds in every
+ * W, HI image size, C grid_cell, K solver_capacity, or max(T, D) for
+ * GENTRACK_ASSOC_GLOBAL (whose one problem takes every track and detection).
+ * The bound holds in every
  * build type (it includes debug guard bytes) and is checked by the tests
  * against gentrack_mem_size() on many configurations.
  */
 #define GENTRACK_MEM_SIZE_BOUND(T, D, S, H, A, W, HI, C, K)                                   \
-    ((size_t)(4096u                                                                          \
-     + (size_t)(T) * (512u + 16u * (size_t)(H) + 4u * (size_t)(A)                            \
+    ((size_t)(8192u                                                                          \
+     + (size_t)(T) * (768u + 16u * (size_t)(H) + 4u * (size_t)(A) + 8u * (size_t)(K)         \
                       + (size_t)(S) * (96u + 8u * (size_t)(A)))                              \
-     + (size_t)(D) * (96u + 4u * (size_t)(A))                                                \
+     + (size_t)(D) * (256u + 4u * (size_t)(A))                                               \
      + (size_t)(K) * (64u + 4u * (size_t)(K))                                                \
      + (((size_t)(W) + (C) - 1u) / (C) + 2u) * (((size_t)(HI) + (C) - 1u) / (C) + 2u) * 3u))
 
@@ -321,7 +339,8 @@ typedef struct gentrack_track {
     uint32_t unmatched;         /* consecutive unmatched frames (l of eq.7) */
     int32_t det_index;          /* index into this frame's input detections, or -1 */
     int32_t class_id;           /* class of the last matched detection */
-    uint32_t cluster_id;        /* association cluster (0 when not clustered) */
+    uint32_t cluster_id;        /* this frame's cluster (gentrack_result.clusters[id - 1]); 0 in global mode
+                                   or for a track born this frame */
     uint8_t kind;               /* gentrack_track_kind */
     uint8_t confirmed;          /* 1 once it has had confirm_hits matches */
     uint8_t reported;           /* 1 when it should be shown: confirmed, and weak only while penalty < report_penalty */
@@ -355,7 +374,21 @@ typedef struct gentrack_counters {
     uint32_t appearance_calls;      /* descriptor callback invocations */
     uint32_t appearance_failures;   /* callback returned non-zero */
     uint32_t events_dropped;        /* events beyond the event buffer (never with the default sizing) */
+    uint32_t clusters;              /* association clusters (clustered, region, auto modes) */
+    uint32_t largest_cluster;       /* tracks in the largest cluster before any split */
+    uint32_t shared_detections;     /* detections that fell in more than one cluster */
+    uint32_t clusters_split;        /* clusters too large for the solver, split spatially */
 } gentrack_counters;
+
+/* One association cluster of this frame: a group of nearby tracks (group
+ * tracking). Ids are per frame, 1..n_clusters. */
+typedef struct gentrack_cluster {
+    uint32_t id;
+    uint32_t n_tracks;
+    uint32_t n_detections;          /* detections kept in it after shared-detection handling */
+    float x, y, w, h;               /* bounding box of the member tracks' boxes */
+    uint32_t split;                 /* 1 when it is a part of an oversized cluster that was split */
+} gentrack_cluster;
 
 /* The result of one step. Arrays live in the tracker's arena and stay valid
  * until the next gentrack_step or gentrack_reset. */
@@ -365,6 +398,8 @@ typedef struct gentrack_result {
     const gentrack_track *tracks;   /* ordered by id */
     uint32_t n_events;
     const gentrack_event *events;
+    uint32_t n_clusters;            /* 0 in global mode */
+    const gentrack_cluster *clusters;
     gentrack_counters counters;
 } gentrack_result;
 

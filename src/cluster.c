@@ -1,0 +1,366 @@
+#include "cluster.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Sorts idx[0..n) by key[idx] ascending (heapsort: in place, O(n log n),
+ * no recursion; ties keep no particular order, so callers break them by
+ * index themselves where it matters). */
+static int before(const float *key, uint32_t a, uint32_t b)
+{
+    return key[a] < key[b] || (key[a] == key[b] && a < b);
+}
+
+static void sift(uint32_t *idx, uint32_t n, uint32_t i, const float *key)
+{
+    for (;;) {
+        uint32_t l = 2u * i + 1u, r = l + 1u, m = i, t;
+        if (l < n && before(key, idx[m], idx[l]))
+            m = l;
+        if (r < n && before(key, idx[m], idx[r]))
+            m = r;
+        if (m == i)
+            return;
+        t = idx[i];
+        idx[i] = idx[m];
+        idx[m] = t;
+        i = m;
+    }
+}
+
+static void sort_by(uint32_t *idx, uint32_t n, const float *key)
+{
+    uint32_t i, t;
+    if (n < 2)
+        return;
+    for (i = n / 2u; i-- > 0;)
+        sift(idx, n, i, key);
+    for (i = n - 1u; i > 0; i--) {
+        t = idx[0];
+        idx[0] = idx[i];
+        idx[i] = t;
+        sift(idx, i, 0, key);
+    }
+}
+
+static float clampf(float x, float lo, float hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* The point of the image nearest to a track's centre: inside its box
+ * whenever the box meets the image, so its grid cell is occupied. */
+static void clamped_centre(const gentrack_grid *g, const gentrack_box *b, float *x, float *y)
+{
+    *x = clampf(b->u, 0.0f, g->img_w - 0.5f);
+    *y = clampf(b->v, 0.0f, g->img_h - 0.5f);
+}
+
+typedef struct build_ctx {
+    const gentrack_config *cfg;
+    const gentrack_tracks *tr;
+    gentrack_clusters *c;
+    float *coord;               /* per track: the split coordinate (scratch) */
+    gentrack_counters *ctr;
+} build_ctx;
+
+/* Appends the tracks trk_idx[s .. s+n) as one cluster. */
+static void emit(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int split)
+{
+    gentrack_clusters *c = b->c;
+    const float e = 0.5f + b->cfg->grid_inflate;
+    float *r = &c->rect[4 * c->n];
+    uint32_t i;
+    r[0] = r[1] = INFINITY;
+    r[2] = r[3] = -INFINITY;
+    for (i = s; i < s + n; i++) {
+        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
+        r[0] = fminf(r[0], x->u - e * x->w);
+        r[1] = fminf(r[1], x->v - e * x->h);
+        r[2] = fmaxf(r[2], x->u + e * x->w);
+        r[3] = fmaxf(r[3], x->v + e * x->h);
+    }
+    c->trk_off[c->n] = s;
+    c->label[c->n] = label;
+    c->split[c->n] = (uint8_t)split;
+    c->n++;
+    c->trk_off[c->n] = s + n;
+}
+
+/* Recursive median bisection along the wider axis of the track centres until
+ * every part fits the solver (the paper's spatial partition of a crowd).
+ * Depth <= log2(max_targets) + 1, so the stack stays bounded. */
+static void bisect(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int split)
+{
+    gentrack_clusters *c = b->c;
+    float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    uint32_t i, half;
+    int along_x;
+
+    if (n <= c->K) {
+        emit(b, s, n, label, split);
+        return;
+    }
+    for (i = s; i < s + n; i++) {
+        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
+        x0 = fminf(x0, x->u);
+        x1 = fmaxf(x1, x->u);
+        y0 = fminf(y0, x->v);
+        y1 = fmaxf(y1, x->v);
+    }
+    along_x = x1 - x0 >= y1 - y0;
+    for (i = s; i < s + n; i++) {
+        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
+        b->coord[c->trk_idx[i]] = along_x ? x->u : x->v;
+    }
+    sort_by(&c->trk_idx[s], n, b->coord);
+    half = n / 2u;
+    bisect(b, s, half, label, 1);
+    bisect(b, s + half, n - half, label, 1);
+}
+
+/* auto mode: an oversized cluster is first split by the region grid laid over
+ * its own extent, then bisected where a tile is still too large. */
+static void split_by_regions(build_ctx *b, uint32_t s, uint32_t n, uint32_t label)
+{
+    const gentrack_config *cfg = b->cfg;
+    gentrack_clusters *c = b->c;
+    const uint32_t nx = cfg->region_cols, ny = cfg->region_rows;
+    float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    uint32_t i, j;
+
+    for (i = s; i < s + n; i++) {
+        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
+        x0 = fminf(x0, x->u);
+        x1 = fmaxf(x1, x->u);
+        y0 = fminf(y0, x->v);
+        y1 = fmaxf(y1, x->v);
+    }
+    for (i = s; i < s + n; i++) {
+        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
+        const float fx = x1 > x0 ? (x->u - x0) / (x1 - x0) : 0.0f;
+        const float fy = y1 > y0 ? (x->v - y0) / (y1 - y0) : 0.0f;
+        const uint32_t tx = fx >= 1.0f ? nx - 1u : (uint32_t)(fx * (float)nx);
+        const uint32_t ty = fy >= 1.0f ? ny - 1u : (uint32_t)(fy * (float)ny);
+        b->coord[c->trk_idx[i]] = (float)(ty * nx + tx);
+    }
+    sort_by(&c->trk_idx[s], n, b->coord);
+    for (i = s; i < s + n; i = j) {
+        const float tile = b->coord[c->trk_idx[i]];
+        for (j = i + 1; j < s + n && b->coord[c->trk_idx[j]] == tile; j++)
+            ;
+        if (j - i <= c->K)
+            emit(b, i, j - i, label, 1);
+        else
+            bisect(b, i, j - i, label, 1);
+    }
+}
+
+static int overlaps(const float r[4], float x0, float y0, float x1, float y1)
+{
+    return x0 <= r[2] && x1 >= r[0] && y0 <= r[3] && y1 >= r[1];
+}
+
+static void add_det_cluster(gentrack_clusters *c, uint32_t k, uint32_t cl, gentrack_counters *ctr)
+{
+    uint32_t *row = &c->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS];
+    uint32_t i;
+    for (i = 0; i < c->det_ncl[k]; i++)
+        if (row[i] == cl)
+            return;
+    if (c->det_ncl[k] == GENTRACK_MAX_DET_CLUSTERS) {
+        ctr->solver_overflows++;
+        return;
+    }
+    row[c->det_ncl[k]++] = cl;
+}
+
+/* The clusters made from one group (grid label or region tile) that take
+ * the detection. An unsplit group takes it when the detection's box meets
+ * its region. A split group gives it to the one part that holds the track
+ * nearest to the detection's centre: the parts of a crowd overlap, and
+ * sharing every detection among them would leave each part more detections
+ * than its solver takes. */
+static void map_group(gentrack_clusters *c, const gentrack_tracks *tr, uint32_t group, uint32_t k,
+                      const gentrack_box *det, int whole_if_unsplit, gentrack_counters *ctr)
+{
+    const uint32_t first = c->first_part[group], n = c->n_parts[group];
+    const float x0 = det->u - 0.5f * det->w, x1 = det->u + 0.5f * det->w;
+    const float y0 = det->v - 0.5f * det->h, y1 = det->v + 0.5f * det->h;
+    uint32_t p, i, best = UINT32_MAX;
+    float bd = INFINITY;
+    if (n == 1) {
+        if (whole_if_unsplit || overlaps(&c->rect[4 * first], x0, y0, x1, y1))
+            add_det_cluster(c, k, first, ctr);
+        return;
+    }
+    for (p = first; p < first + n; p++)
+        for (i = c->trk_off[p]; i < c->trk_off[p + 1]; i++) {
+            const gentrack_box *b = &tr->box[c->trk_idx[i]];
+            const float du = b->u - det->u, dv = b->v - det->v, dd = du * du + dv * dv;
+            if (dd < bd) {
+                bd = dd;
+                best = p;
+            }
+        }
+    if (best != UINT32_MAX && overlaps(&c->rect[4 * best], x0, y0, x1, y1))
+        add_det_cluster(c, k, best, ctr);
+}
+
+void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, const gentrack_tracks *tr,
+                            uint32_t *track_cluster, const gentrack_dets *d, gentrack_clusters *c,
+                            gentrack_counters *ctr)
+{
+    const uint32_t T = tr->n;
+    const int region = cfg->assoc_mode == GENTRACK_ASSOC_REGION;
+    const uint32_t tiles = cfg->region_cols * cfg->region_rows;
+    build_ctx b;
+    uint32_t t, k, i, groups, orphans = 0, L = 0;
+    float *coord = c->coord;
+
+    b.cfg = cfg;
+    b.tr = tr;
+    b.c = c;
+    b.coord = coord;
+    b.ctr = ctr;
+    c->n = 0;
+    c->trk_off[0] = 0;
+    for (k = 0; k < d->n; k++)
+        c->det_ncl[k] = 0;
+    if (T == 0) {
+        c->det_off[0] = 0;
+        return;
+    }
+
+    /* group key of every track: its grid label (eq.11 grid of the previous
+     * optimal states), a private key for a track wholly outside the image,
+     * or its region tile */
+    if (!region) {
+        gentrack_grid_clear(grid);
+        for (t = 0; t < T; t++)
+            (void)gentrack_grid_mark_box(grid, &tr->box[t], cfg->grid_inflate);
+        L = gentrack_grid_label(grid);
+    }
+    for (t = 0; t < T; t++) {
+        float x, y;
+        clamped_centre(grid, &tr->box[t], &x, &y);
+        if (region) {
+            const uint32_t tx = (uint32_t)(x / grid->img_w * (float)cfg->region_cols);
+            const uint32_t ty = (uint32_t)(y / grid->img_h * (float)cfg->region_rows);
+            c->key[t] = (ty < cfg->region_rows ? ty : cfg->region_rows - 1u) * cfg->region_cols +
+                        (tx < cfg->region_cols ? tx : cfg->region_cols - 1u);
+        } else {
+            const uint32_t lab = gentrack_grid_label_at(grid, x, y);
+            c->key[t] = lab > 0 ? lab - 1u : L + orphans++;
+        }
+    }
+    groups = region ? tiles : L + orphans;
+    /* tracks sorted by group key, stably (the key order is the cluster order) */
+    for (t = 0; t < T; t++) {
+        c->trk_idx[t] = t;
+        coord[t] = (float)c->key[t];
+    }
+    sort_by(c->trk_idx, T, coord);
+
+    for (i = 0; i < groups; i++)
+        c->n_parts[i] = 0;
+    for (i = 0; i < T; i = k) {
+        const uint32_t g = c->key[c->trk_idx[i]], first = c->n;
+        const uint32_t label = !region && g < L ? g + 1u : 0u;
+        for (k = i + 1; k < T && c->key[c->trk_idx[k]] == g; k++)
+            ;
+        if (k - i > ctr->largest_cluster)
+            ctr->largest_cluster = k - i;
+        if (k - i <= c->K)
+            emit(&b, i, k - i, label, 0);
+        else {
+            ctr->clusters_split++;
+            if (cfg->assoc_mode == GENTRACK_ASSOC_AUTO)
+                split_by_regions(&b, i, k - i, label);
+            else
+                bisect(&b, i, k - i, label, 1);
+        }
+        c->first_part[g] = first;
+        c->n_parts[g] = c->n - first;
+    }
+    if (region) {
+        /* an unsplit tile takes every detection that touches the tile itself */
+        for (i = 0; i < c->n; i++) {
+            if (c->split[i])
+                continue;
+            {
+                const uint32_t tile = c->key[c->trk_idx[c->trk_off[i]]];
+                const float tw = grid->img_w / (float)cfg->region_cols, th = grid->img_h / (float)cfg->region_rows;
+                float *r = &c->rect[4 * i];
+                r[0] = (float)(tile % cfg->region_cols) * tw;
+                r[1] = (float)(tile / cfg->region_cols) * th;
+                r[2] = r[0] + tw;
+                r[3] = r[1] + th;
+            }
+        }
+    }
+    for (i = 0; i < c->n; i++)
+        for (t = c->trk_off[i]; t < c->trk_off[i + 1]; t++)
+            track_cluster[c->trk_idx[t]] = i + 1u;
+    ctr->clusters = c->n;
+
+    /* detections: every cluster whose region, expanded by half the
+     * detection's size, holds its centre, i.e. whose region meets its box */
+    for (k = 0; k < d->n; k++) {
+        const gentrack_box *x = &d->box[k];
+        const float x0 = x->u - 0.5f * x->w, x1 = x->u + 0.5f * x->w;
+        const float y0 = x->v - 0.5f * x->h, y1 = x->v + 0.5f * x->h;
+        if (region) {
+            const float tw = grid->img_w / (float)cfg->region_cols, th = grid->img_h / (float)cfg->region_rows;
+            const uint32_t ax = (uint32_t)clampf(x0 / tw, 0.0f, (float)(cfg->region_cols - 1u));
+            const uint32_t bx = (uint32_t)clampf(x1 / tw, 0.0f, (float)(cfg->region_cols - 1u));
+            const uint32_t ay = (uint32_t)clampf(y0 / th, 0.0f, (float)(cfg->region_rows - 1u));
+            const uint32_t by = (uint32_t)clampf(y1 / th, 0.0f, (float)(cfg->region_rows - 1u));
+            uint32_t tx, ty;
+            for (ty = ay; ty <= by; ty++)
+                for (tx = ax; tx <= bx; tx++)
+                    map_group(c, tr, ty * cfg->region_cols + tx, k, x, 0, ctr);
+        } else {
+            uint16_t labs[GENTRACK_MAX_DET_CLUSTERS];
+            int trunc = 0;
+            const uint32_t nl =
+                gentrack_grid_labels_in_rect(grid, x0, y0, x1, y1, labs, GENTRACK_MAX_DET_CLUSTERS, &trunc);
+            if (trunc)
+                ctr->solver_overflows++;
+            for (i = 0; i < nl; i++)
+                map_group(c, tr, labs[i] - 1u, k, x, 1, ctr);
+        }
+        if (c->det_ncl[k] > 1)
+            ctr->shared_detections++;
+    }
+
+    /* detection lists per cluster (CSR) */
+    for (i = 0; i <= c->n; i++)
+        c->det_off[i] = 0;
+    for (k = 0; k < d->n; k++)
+        for (i = 0; i < c->det_ncl[k]; i++)
+            c->det_off[c->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS + i] + 1u]++;
+    for (i = 0; i < c->n; i++)
+        c->det_off[i + 1] += c->det_off[i];
+    for (i = 0; i < c->n; i++)
+        c->key[i] = c->det_off[i]; /* fill cursor; key is free again */
+    for (k = 0; k < d->n; k++)
+        for (i = 0; i < c->det_ncl[k]; i++) {
+            const uint32_t cl = c->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS + i];
+            c->det_idx[c->key[cl]++] = k;
+        }
+    /* a cluster with more detections than the solver takes keeps the most
+     * confident K (first in its list); the rest stay unmatched in it */
+    for (i = 0; i < c->n; i++) {
+        const uint32_t s0 = c->det_off[i], n = c->det_off[i + 1] - s0;
+        uint32_t j;
+        c->det_n[i] = n;
+        if (n <= c->K)
+            continue;
+        ctr->solver_overflows++;
+        for (j = 0; j < n; j++)
+            coord[c->det_idx[s0 + j]] = -d->conf[c->det_idx[s0 + j]];
+        sort_by(&c->det_idx[s0], n, coord);
+        c->det_n[i] = c->K;
+    }
+}
