@@ -24,7 +24,7 @@ namespace {
 
 const char *kUsage =
     "usage: gentrack-bench [--seq DIR [--det FILE]] [--preset NAME] [--frames N] [--repeat R]\n"
-    "                      [--seed N] [--config FILE]\n"
+    "                      [--seed N] [--config FILE] [--assoc auto|clustered|region|global]\n"
     "\n"
     "Times gentrack_step alone, detections preloaded. Without --seq it simulates a\n"
     "scene with gentrack-sim's model (preset 'street' unless --preset), so it needs\n"
@@ -55,7 +55,7 @@ double pct(std::vector<double> v, double q)
 
 int main(int argc, char **argv)
 {
-    std::string seqdir, det, preset = "street", config;
+    std::string seqdir, det, preset = "street", config, assoc;
     long frames = 0, repeat = 3;
     uint64_t seed = 1;
     for (int i = 1; i < argc; i++) {
@@ -75,6 +75,11 @@ int main(int argc, char **argv)
         else if (a == "--repeat") repeat = parse_long(a, value(), 1);
         else if (a == "--seed") seed = (uint64_t)parse_long(a, value(), 0);
         else if (a == "--config") config = value();
+        else if (a == "--assoc") {
+            assoc = value();
+            if (assoc != "auto" && assoc != "clustered" && assoc != "region" && assoc != "global")
+                die("--assoc: unknown mode '" + assoc + "'; available: auto, clustered, region, global");
+        }
         else die("unknown option '" + a + "' (see --help)");
     }
 
@@ -110,6 +115,11 @@ int main(int argc, char **argv)
         cfg.image_height = (uint32_t)height;
         if (!config.empty())
             gtk::apply_config_file(config, cfg);
+        if (!assoc.empty())
+            cfg.assoc_mode = assoc == "global"      ? GENTRACK_ASSOC_GLOBAL
+                             : assoc == "clustered" ? GENTRACK_ASSOC_CLUSTERED
+                             : assoc == "region"    ? GENTRACK_ASSOC_REGION
+                                                    : GENTRACK_ASSOC_AUTO;
         if (gentrack_status st = gentrack_config_validate(&cfg); st != GENTRACK_OK)
             die(std::string("configuration: ") + gentrack_strerror(st));
         const size_t need = gentrack_mem_size(&cfg);
@@ -124,7 +134,8 @@ int main(int argc, char **argv)
                 die(std::string("gentrack_init: ") + gentrack_strerror(st));
             std::vector<double> ms;
             ms.reserve(by_frame.size());
-            uint64_t tracks = 0, costs = 0, masks = 0;
+            uint64_t tracks = 0, costs = 0, masks = 0, clusters = 0, shared = 0, splits = 0, problems = 0;
+            uint32_t largest_cluster = 0, largest_problem = 0;
             for (size_t f = 0; f < by_frame.size(); f++) {
                 gentrack_result res;
                 const auto t0 = Clock::now();
@@ -136,6 +147,12 @@ int main(int argc, char **argv)
                 tracks += res.n_tracks;
                 costs += res.counters.cost_evaluations;
                 masks += res.counters.mask_tests;
+                clusters += res.counters.clusters;
+                shared += res.counters.shared_detections;
+                splits += res.counters.clusters_split;
+                problems += res.counters.problems;
+                largest_cluster = std::max(largest_cluster, res.counters.largest_cluster);
+                largest_problem = std::max(largest_problem, res.counters.largest_problem);
             }
             double sum = 0;
             for (double x : ms)
@@ -143,10 +160,14 @@ int main(int argc, char **argv)
             const double n = (double)ms.size();
             std::printf("gentrack-bench seq=%s frames=%zu run=%ld ms_mean=%.4f ms_median=%.4f ms_p90=%.4f "
                         "ms_max=%.4f dets_per_frame=%.1f tracks_per_frame=%.1f costs_per_frame=%.1f "
-                        "mask_tests_per_frame=%.1f arena_bytes=%zu particles=%u pso_iterations=%u\n",
+                        "mask_tests_per_frame=%.1f clusters_per_frame=%.1f largest_cluster=%u "
+                        "shared_dets_per_frame=%.2f splits=%llu problems_per_frame=%.1f largest_problem=%u "
+                        "assoc_mode=%u arena_bytes=%zu particles=%u pso_iterations=%u\n",
                         name.c_str(), ms.size(), r + 1, sum / n, pct(ms, 0.5), pct(ms, 0.9),
                         *std::max_element(ms.begin(), ms.end()), (double)n_dets / n, (double)tracks / n,
-                        (double)costs / n, (double)masks / n, need, cfg.particles, cfg.pso_iterations);
+                        (double)costs / n, (double)masks / n, (double)clusters / n, largest_cluster,
+                        (double)shared / n, (unsigned long long)splits, (double)problems / n, largest_problem,
+                        cfg.assoc_mode, need, cfg.particles, cfg.pso_iterations);
         }
     } catch (const std::exception &e) {
         std::cerr << "gentrack-bench: " << e.what() << "\n";

@@ -43,7 +43,7 @@ const char *kUsage =
     "  --out FILE       results file (written as FILE.partial, renamed when complete)\n"
     "  --det FILE       detections instead of DIR/det/det.txt\n"
     "  --video FILE     annotated video (.mp4 or .avi); blank canvas without img1/\n"
-    "  --assoc MODE     association mode: global (default)\n"
+    "  --assoc MODE     association: auto (default), clustered, region, global\n"
     "  --seed N         PRNG seed (default: the library's)\n"
     "  --config FILE    library parameters, key = value (see --print-config)\n"
     "  --frames A:B     only frames A..B (1-based, inclusive; A: or :B allowed)\n"
@@ -56,7 +56,7 @@ const char *kUsage =
     "  --help           this text\n";
 
 struct Options {
-    std::string seq, out, det, video, assoc = "global", config;
+    std::string seq, out, det, video, assoc, config;
     bool have_seed = false;
     uint64_t seed = 0;
     int first = 1, last = 0;  // last 0 = to the end
@@ -129,8 +129,9 @@ Options parse_args(int argc, char **argv)
         die("--seq DIR is required (see --help)");
     if (o.out.empty() && !o.print_config)
         die("--out FILE is required (see --help)");
-    if (o.assoc != "global")
-        die("--assoc: unknown mode '" + o.assoc + "'; available: global");
+    if (!o.assoc.empty() && o.assoc != "global" && o.assoc != "clustered" && o.assoc != "region" &&
+        o.assoc != "auto")
+        die("--assoc: unknown mode '" + o.assoc + "'; available: auto, clustered, region, global");
     return o;
 }
 
@@ -189,6 +190,25 @@ void dashed_rect(cv::Mat &img, cv::Rect r, cv::Scalar c)
 
 void annotate(cv::Mat &img, const gentrack_result &res, int frame, double ms)
 {
+    // the association's clusters (the paper's Fig. 3): a tinted outline per
+    // cluster with more than one track, in the colour of its id
+    for (uint32_t c = 0; c < res.n_clusters; c++) {
+        const gentrack_cluster &k = res.clusters[c];
+        if (k.n_tracks < 2)
+            continue;
+        const cv::Rect r((int)std::lround(k.x) - 4, (int)std::lround(k.y) - 4, (int)std::lround(k.w) + 8,
+                         (int)std::lround(k.h) + 8);
+        const cv::Rect clip = r & cv::Rect(0, 0, img.cols, img.rows);
+        if (clip.empty())
+            continue;
+        const cv::Scalar col = id_colour(1000u + k.id);
+        cv::Mat roi = img(clip);
+        cv::Mat tint(roi.size(), roi.type(), col);
+        cv::addWeighted(roi, 0.85, tint, 0.15, 0.0, roi);
+        cv::rectangle(img, r, col, 1, cv::LINE_AA);
+        cv::putText(img, "group " + std::to_string(k.id) + " (" + std::to_string(k.n_tracks) + ")",
+                    {clip.x + 2, clip.y + clip.height - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.45, col, 1);
+    }
     for (uint32_t i = 0; i < res.n_tracks; i++) {
         const gentrack_track &t = res.tracks[i];
         if (!t.confirmed)
@@ -204,7 +224,8 @@ void annotate(cv::Mat &img, const gentrack_result &res, int frame, double ms)
                     0.6, c, 2);
     }
     char text[128];
-    std::snprintf(text, sizeof text, "frame %d  tracker %.2f ms  tracks %u", frame, ms, res.n_tracks);
+    std::snprintf(text, sizeof text, "frame %d  tracker %.2f ms  tracks %u  clusters %u", frame, ms, res.n_tracks,
+                  res.n_clusters);
     cv::putText(img, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8, {0, 0, 0}, 4);
     cv::putText(img, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.8, {255, 255, 255}, 2);
 }
@@ -265,6 +286,11 @@ int run(const Options &o)
         cfg.seed = o.seed;
     if (!o.config.empty())
         gtk::apply_config_file(o.config, cfg);
+    if (!o.assoc.empty()) // the flag wins over the config file
+        cfg.assoc_mode = o.assoc == "global"      ? GENTRACK_ASSOC_GLOBAL
+                         : o.assoc == "clustered" ? GENTRACK_ASSOC_CLUSTERED
+                         : o.assoc == "region"    ? GENTRACK_ASSOC_REGION
+                                                  : GENTRACK_ASSOC_AUTO;
     if (o.print_config) {
         std::cout << gtk::format_config(cfg);
         return 0;
