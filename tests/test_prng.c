@@ -10,29 +10,14 @@
 
 #include <cmocka.h>
 
+#include "test_util.h"
+
 #include "prng.h"
 
 /* The smallest subnormal float (FLT_TRUE_MIN is C11). */
 #define SUBMIN 0x1p-149f
 
-#define assert_near(got, want, tol)                                                      \
-    do {                                                                                 \
-        const double got_ = (double)(got), want_ = (double)(want), tol_ = (double)(tol); \
-        if (!(fabs(got_ - want_) <= tol_)) {                                             \
-            print_error("%s = %.9g, expected %.9g (tol %g)\n", #got, got_, want_, tol_); \
-            fail();                                                                      \
-        }                                                                                \
-    } while (0)
 
-#define assert_feq(got, want)                                                     \
-    do {                                                                          \
-        const float got_ = (got), want_ = (want);                                 \
-        if (!(got_ == want_)) {                                                   \
-            print_error("%s = %.9g, expected exactly %.9g\n", #got, (double)got_, \
-                        (double)want_);                                           \
-            fail();                                                               \
-        }                                                                         \
-    } while (0)
 
 /* The generator advanced by exactly one u32 since *before was copied. */
 static void assert_one_step(const gentrack_rng *r, gentrack_rng before)

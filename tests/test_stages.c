@@ -18,6 +18,8 @@
 
 #include <cmocka.h>
 
+#include "test_util.h"
+
 #include "cost.h"
 #include "detections.h"
 #include "geometry.h"
@@ -30,24 +32,7 @@
 
 /* ---- helpers -------------------------------------------------------------- */
 
-#define assert_near(got, want, tol)                                                      \
-    do {                                                                                 \
-        const double got_ = (double)(got), want_ = (double)(want), tol_ = (double)(tol); \
-        if (!(fabs(got_ - want_) <= tol_)) {                                             \
-            print_error("%s = %.9g, expected %.9g (tol %g)\n", #got, got_, want_, tol_); \
-            fail();                                                                      \
-        }                                                                                \
-    } while (0)
 
-#define assert_feq(got, want)                                                     \
-    do {                                                                          \
-        const float got_ = (got), want_ = (want);                                 \
-        if (!(got_ == want_)) {                                                   \
-            print_error("%s = %.9g, expected exactly %.9g\n", #got, (double)got_, \
-                        (double)want_);                                           \
-            fail();                                                               \
-        }                                                                         \
-    } while (0)
 
 static gentrack_box box(float u, float v, float w, float h)
 {
@@ -59,21 +44,6 @@ static gentrack_box box(float u, float v, float w, float h)
     return b;
 }
 
-/* The test's own generator (splitmix64), independent of src/prng.c. */
-static uint64_t sm_next(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-static double sm_unit(uint64_t *s) { return (double)(sm_next(s) >> 11) * 0x1p-53; }
-
-static float sm_range(uint64_t *s, double lo, double hi)
-{
-    return (float)(lo + (hi - lo) * sm_unit(s));
-}
 
 /* ---- fixture: hand-built SoA state ------------------------------------------ */
 

@@ -1,5 +1,6 @@
 // gentrack_config by name: the field table, config files and --set strings.
 #include "config_file.hpp"
+#include "text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -118,22 +119,7 @@ constexpr bool table_covers_config()
 }
 static_assert(table_covers_config(), "gentrack_config changed: update the table in config_file.cpp");
 
-std::string_view trim(std::string_view s)
-{
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
-        s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-        s.remove_suffix(1);
-    return s;
-}
 
-std::string quote(std::string_view s)
-{
-    constexpr std::size_t max = 60;
-    if (s.size() > max)
-        return "'" + std::string(s.substr(0, max)) + "...'";
-    return "'" + std::string(s) + "'";
-}
 
 // The value check returns an empty string on success, or the reason.
 std::string parse_unsigned(std::string_view s, uint64_t max, uint64_t &out)
@@ -142,7 +128,7 @@ std::string parse_unsigned(std::string_view s, uint64_t max, uint64_t &out)
     if (s.empty())
         return "missing value (expected an unsigned integer)";
     if (s[0] == '-')
-        return quote(orig) + " is negative (expected an unsigned integer)";
+        return quote(orig, 60) + " is negative (expected an unsigned integer)";
     if (s[0] == '+')
         s.remove_prefix(1);
     int base = 10;
@@ -154,11 +140,11 @@ std::string parse_unsigned(std::string_view s, uint64_t max, uint64_t &out)
     const char *end = s.data() + s.size();
     const auto r = std::from_chars(s.data(), end, v, base);
     if (s.empty() || r.ptr == s.data())
-        return quote(orig) + " is not an unsigned integer";
+        return quote(orig, 60) + " is not an unsigned integer";
     if (r.ec == std::errc::result_out_of_range || (r.ec == std::errc() && r.ptr == end && v > max))
-        return quote(orig) + " is out of range (at most " + std::to_string(max) + ")";
+        return quote(orig, 60) + " is out of range (at most " + std::to_string(max) + ")";
     if (r.ec != std::errc() || r.ptr != end)
-        return quote(orig) + " is not an unsigned integer (trailing characters)";
+        return quote(orig, 60) + " is not an unsigned integer (trailing characters)";
     out = v;
     return {};
 }
@@ -171,19 +157,19 @@ std::string parse_float(std::string_view s, float &out)
     if (s[0] == '+') {
         s.remove_prefix(1);
         if (s.empty() || s[0] == '+' || s[0] == '-')
-            return quote(orig) + " is not a number";
+            return quote(orig, 60) + " is not a number";
     }
     float v = 0.0f;
     const char *end = s.data() + s.size();
     const auto r = std::from_chars(s.data(), end, v, std::chars_format::general);
     if (r.ec == std::errc::invalid_argument || r.ptr == s.data())
-        return quote(orig) + " is not a number";
+        return quote(orig, 60) + " is not a number";
     if (r.ptr != end)
-        return quote(orig) + " is not a number (trailing characters)";
+        return quote(orig, 60) + " is not a number (trailing characters)";
     if (r.ec == std::errc::result_out_of_range)
-        return quote(orig) + " is out of the float range";
+        return quote(orig, 60) + " is out of the float range";
     if (!std::isfinite(v))
-        return quote(orig) + " is not finite";
+        return quote(orig, 60) + " is not finite";
     out = v;
     return {};
 }
@@ -207,7 +193,7 @@ std::string parse_rect(std::string_view s, gentrack_rect &out)
         start = comma + 1;
     }
     if (n != 4)
-        return quote(s) + " has " + std::to_string(n) + " numbers (expected x,y,w,h)";
+        return quote(s, 60) + " has " + std::to_string(n) + " numbers (expected x,y,w,h)";
     out = gentrack_rect{v[0], v[1], v[2], v[3]};
     return {};
 }
@@ -244,7 +230,7 @@ void set_field(std::string_view key, std::string_view value, gentrack_config &cf
         if (key == f.name)
             field = &f;
     if (!field) {
-        std::string msg = prefix + "unknown key " + quote(key);
+        std::string msg = prefix + "unknown key " + quote(key, 60);
         for (const ConfigField &f : kFields)
             if (same_ignoring_case(key, f.name)) {
                 msg += std::string("; did you mean '") + f.name + "'?";
@@ -369,7 +355,7 @@ void apply_config_file(const std::string &path, gentrack_config &cfg)
             continue;
         const std::size_t eq = text.find('=');
         if (eq == std::string_view::npos)
-            throw ToolError(prefix + "expected 'key = value', got " + quote(text));
+            throw ToolError(prefix + "expected 'key = value', got " + quote(text, 60));
         const std::string_view key = trim(text.substr(0, eq));
         if (key.empty())
             throw ToolError(prefix + "missing key before '='");

@@ -1,5 +1,6 @@
 // MOTChallenge files: seqinfo.ini (through inih), det.txt and results.
 #include "mot_io.hpp"
+#include "text.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -30,23 +31,7 @@ std::string plural(long long n, const char *one, const char *many)
     return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-std::string_view trim(std::string_view s)
-{
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
-        s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-        s.remove_suffix(1);
-    return s;
-}
 
-// A field quoted for a message, shortened so one bad line cannot flood it.
-std::string quote(std::string_view s)
-{
-    constexpr std::size_t max = 40;
-    if (s.size() > max)
-        return "'" + std::string(s.substr(0, max)) + "...'";
-    return "'" + std::string(s) + "'";
-}
 
 // For a decimal literal that std::from_chars found out of range: true when it
 // overflows (its magnitude is huge), false when it underflows (tiny).
