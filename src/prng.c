@@ -4,9 +4,6 @@
 #include <math.h>
 #include <stddef.h>
 
-/* The 64-bit LCG multiplier of the PCG reference (pcg32_random_r). */
-#define PCG_MULT 6364136223846793005ull
-
 static int finite_f(float x) { return fabsf(x) <= FLT_MAX; }
 
 void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream)
@@ -19,23 +16,6 @@ void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream)
     (void)gentrack_rng_u32(r);
     r->state += seed;
     (void)gentrack_rng_u32(r);
-}
-
-uint32_t gentrack_rng_u32(gentrack_rng *r)
-{
-    uint64_t old;
-    uint32_t xorshifted, rot;
-
-    if (r == NULL)
-        return 0u;
-    old = r->state;
-    /* | 1 keeps the full 2^64 period even if inc was overwritten with an even
-     * value; it is a no-op for every seeded generator */
-    r->state = old * PCG_MULT + (r->inc | 1u);
-    /* XSH-RR output function on the pre-step state */
-    xorshifted = (uint32_t)(((old >> 18) ^ old) >> 27);
-    rot = (uint32_t)(old >> 59);
-    return (xorshifted >> rot) | (xorshifted << ((0u - rot) & 31u));
 }
 
 uint32_t gentrack_rng_below(gentrack_rng *r, uint32_t n)
@@ -57,12 +37,6 @@ uint32_t gentrack_rng_below(gentrack_rng *r, uint32_t n)
         }
     }
     return (uint32_t)(m >> 32);
-}
-
-float gentrack_rng_unit(gentrack_rng *r)
-{
-    /* 24 bits fill a float32 significand: k * 2^-24 is exact and < 1 */
-    return (float)(gentrack_rng_u32(r) >> 8) * 0x1p-24f;
 }
 
 float gentrack_rng_uniform(gentrack_rng *r, float lo, float hi)

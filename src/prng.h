@@ -18,15 +18,37 @@ typedef struct gentrack_rng {
  * below return 0, and the float functions map a u32 of 0 as usual. */
 void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream);
 
-uint32_t gentrack_rng_u32(gentrack_rng *r);
+/* The 64-bit LCG multiplier of the PCG reference (pcg32_random_r). */
+#define GENTRACK_PCG_MULT 6364136223846793005ull
+
+/* Inline: PSO draws two of these per particle dimension and iteration. */
+static inline uint32_t gentrack_rng_u32(gentrack_rng *r)
+{
+    uint64_t old;
+    uint32_t xorshifted, rot;
+
+    if (r == 0)
+        return 0u;
+    old = r->state;
+    /* | 1 keeps the full 2^64 period even if inc was overwritten with an even
+     * value; it is a no-op for every seeded generator */
+    r->state = old * GENTRACK_PCG_MULT + (r->inc | 1u);
+    /* XSH-RR output function on the pre-step state */
+    xorshifted = (uint32_t)(((old >> 18) ^ old) >> 27);
+    rot = (uint32_t)(old >> 59);
+    return (xorshifted >> rot) | (xorshifted << ((0u - rot) & 31u));
+}
 
 /* Unbiased integer in [0, n); returns 0 when n == 0. */
 uint32_t gentrack_rng_below(gentrack_rng *r, uint32_t n);
 
-/* Float in [0, 1): the top 24 bits, so every value is exact in float32.
- * unit, uniform and symmetric consume exactly one u32 per call whatever the
- * arguments, so later draws do not depend on them. */
-float gentrack_rng_unit(gentrack_rng *r);
+/* Float in [0, 1): the top 24 bits, so every value is exact in float32
+ * (k * 2^-24 < 1). unit, uniform and symmetric consume exactly one u32 per
+ * call whatever the arguments, so later draws do not depend on them. */
+static inline float gentrack_rng_unit(gentrack_rng *r)
+{
+    return (float)(gentrack_rng_u32(r) >> 8) * 0x1p-24f;
+}
 
 /* Float in [lo, hi). lo == hi returns lo; lo > hi is swapped; a non-finite
  * bound returns the other bound if it is finite, otherwise 0. The result is
