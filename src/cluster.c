@@ -184,11 +184,13 @@ static void add_det_cluster(gentrack_clusters *c, uint32_t k, uint32_t cl, gentr
 static void map_group(gentrack_clusters *c, const gentrack_tracks *tr, uint32_t group, uint32_t k,
                       const gentrack_box *det, int whole_if_unsplit, gentrack_counters *ctr)
 {
-    const uint32_t first = c->first_part[group], n = c->n_parts[group];
+    const uint32_t n = c->n_parts[group], first = n > 0 ? c->first_part[group] : 0u;
     const float x0 = det->u - 0.5f * det->w, x1 = det->u + 0.5f * det->w;
     const float y0 = det->v - 0.5f * det->h, y1 = det->v + 0.5f * det->h;
     uint32_t p, i, best = UINT32_MAX;
     float bd = INFINITY;
+    if (n == 0)
+        return; /* a region tile without tracks */
     if (n == 1) {
         if (whole_if_unsplit || overlaps(&c->rect[4 * first], x0, y0, x1, y1))
             add_det_cluster(c, k, first, ctr);
@@ -262,8 +264,10 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
     }
     sort_by(c->trk_idx, T, coord);
 
-    for (i = 0; i < groups; i++)
+    for (i = 0; i < groups; i++) {
         c->n_parts[i] = 0;
+        c->first_part[i] = 0;
+    }
     for (i = 0; i < T; i = k) {
         const uint32_t g = c->key[c->trk_idx[i]], first = c->n;
         const uint32_t label = !region && g < L ? g + 1u : 0u;
@@ -292,10 +296,21 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
                 const uint32_t tile = c->key[c->trk_idx[c->trk_off[i]]];
                 const float tw = grid->img_w / (float)cfg->region_cols, th = grid->img_h / (float)cfg->region_rows;
                 float *r = &c->rect[4 * i];
-                r[0] = (float)(tile % cfg->region_cols) * tw;
-                r[1] = (float)(tile / cfg->region_cols) * th;
+                const uint32_t tx = tile % cfg->region_cols, ty = tile / cfg->region_cols;
+                r[0] = (float)tx * tw;
+                r[1] = (float)ty * th;
                 r[2] = r[0] + tw;
                 r[3] = r[1] + th;
+                /* border tiles reach past the image, so boxes partly or
+                 * wholly outside it still find the tile next to them */
+                if (tx == 0)
+                    r[0] = -INFINITY;
+                if (ty == 0)
+                    r[1] = -INFINITY;
+                if (tx + 1u == cfg->region_cols)
+                    r[2] = INFINITY;
+                if (ty + 1u == cfg->region_rows)
+                    r[3] = INFINITY;
             }
         }
     }
@@ -329,6 +344,10 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
                 ctr->solver_overflows++;
             for (i = 0; i < nl; i++)
                 map_group(c, tr, labs[i] - 1u, k, x, 1, ctr);
+            /* a track wholly outside the image marks no cell: its cluster
+             * takes the detections its own (inflated) box region touches */
+            for (i = 0; i < orphans; i++)
+                map_group(c, tr, L + i, k, x, 0, ctr);
         }
         if (c->det_ncl[k] > 1)
             ctr->shared_detections++;
@@ -349,8 +368,9 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
             const uint32_t cl = c->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS + i];
             c->det_idx[c->key[cl]++] = k;
         }
-    /* a cluster with more detections than the solver takes keeps the most
-     * confident K (first in its list); the rest stay unmatched in it */
+    /* a cluster with more detections than the solver takes keeps the K
+     * nearest to its tracks (first in its list): a region tile or a crowd
+     * part may touch many detections that belong to its neighbours */
     for (i = 0; i < c->n; i++) {
         const uint32_t s0 = c->det_off[i], n = c->det_off[i + 1] - s0;
         uint32_t j;
@@ -358,8 +378,16 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
         if (n <= c->K)
             continue;
         ctr->solver_overflows++;
-        for (j = 0; j < n; j++)
-            coord[c->det_idx[s0 + j]] = -d->conf[c->det_idx[s0 + j]];
+        for (j = 0; j < n; j++) {
+            const gentrack_box *x = &d->box[c->det_idx[s0 + j]];
+            float best = INFINITY;
+            for (t = c->trk_off[i]; t < c->trk_off[i + 1]; t++) {
+                const gentrack_box *b = &tr->box[c->trk_idx[t]];
+                const float du = b->u - x->u, dv = b->v - x->v, dd = du * du + dv * dv;
+                best = dd < best ? dd : best;
+            }
+            coord[c->det_idx[s0 + j]] = best;
+        }
         sort_by(&c->det_idx[s0], n, coord);
         c->det_n[i] = c->K;
     }

@@ -44,7 +44,7 @@ typedef struct gentrack_clusters {
  * Stage 1 for the current tracks (their previous optimal states tr->box) and
  * detections: fills c (clusters, their tracks and detections) and tr->cluster
  * (1-based cluster index). No cluster keeps more than K tracks or K
- * detections (the least confident go first). Counters: clusters,
+ * detections (the ones farthest from its tracks go first). Counters: clusters,
  * largest_cluster, shared_detections, clusters_split, solver_overflows.
  */
 void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, const gentrack_tracks *tr,

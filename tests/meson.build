@@ -15,6 +15,7 @@ unit_tests = {
   'tracker' : files('test_tracker.c'),
   'stages' : files('test_stages.c'),
   'scenarios' : files('test_scenarios.c', 'scene.c'),
+  'association' : files('test_association.c', 'scene.c'),
 }
 
 test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]
