@@ -27,39 +27,6 @@ static void uf_union(uint32_t *uf, uint32_t a, uint32_t b)
         uf[a] = b;
 }
 
-/* Lowest-cost-first matching for a component too large for the solver. */
-static void greedy_component(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
-                             gentrack_dets *d, const gentrack_assoc_scratch *sc, uint32_t first,
-                             gentrack_counters *ctr)
-{
-    const uint32_t T = tr->n;
-    for (;;) {
-        float best = INFINITY;
-        uint32_t bi = 0, bj = 0, a, b;
-        for (a = first; a != UINT32_MAX; a = sc->next[a]) {
-            if (a >= T || tr->det[a] >= 0)
-                continue;
-            for (b = first; b != UINT32_MAX; b = sc->next[b]) {
-                float c;
-                if (b < T || d->track[b - T] >= 0 ||
-                    !gentrack_pair_valid(cfg, &tr->pred[a], &d->box[b - T]))
-                    continue;
-                c = gentrack_pair_cost(cfg, p, a, &d->box[b - T], d->conf[b - T], tr->pen[a]);
-                ctr->cost_evaluations++;
-                if (c < best) {
-                    best = c;
-                    bi = a;
-                    bj = b - T;
-                }
-            }
-        }
-        if (!(best <= cfg->cost_ceiling))
-            return;
-        tr->det[bi] = (int32_t)bj;
-        d->track[bj] = (int32_t)bi;
-    }
-}
-
 static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
                             gentrack_dets *d, gentrack_assoc_scratch *sc, uint32_t first,
                             gentrack_counters *ctr)
@@ -86,11 +53,8 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
         ctr->largest_problem = nr;
     if (nc > ctr->largest_problem)
         ctr->largest_problem = nc;
-    if (nr > sc->K || nc > sc->K) {
-        ctr->solver_overflows++;
-        greedy_component(cfg, tr, p, d, sc, first, ctr);
-        return;
-    }
+    if (nr > sc->K || nc > sc->K)
+        return; /* unreachable: global mode sizes the solver for max(T, D) */
     for (i = 0; i < nr; i++) {
         const uint32_t t = sc->rows[i];
         float *row = &sc->cost[(size_t)i * nc];

@@ -5,9 +5,8 @@
  * so it decomposes exactly over the connected components of that graph:
  * each component is one assignment problem on the fixed-capacity solver,
  * with the full cost computed for its valid pairs only. The result equals
- * one masked global problem, while memory stays at solver_capacity^2 costs.
- * A component with more than solver_capacity tracks or detections is matched
- * greedily by lowest cost instead (defined, counted in solver_overflows). */
+ * one masked global problem; the solver is sized for max(T, D), so any
+ * component fits. */
 #ifndef GENTRACK_ASSOCIATE_H
 #define GENTRACK_ASSOCIATE_H
 

@@ -370,7 +370,8 @@ typedef struct gentrack_counters {
     uint32_t cost_evaluations;      /* full eq.5 costs computed (valid pairs) */
     uint32_t problems;              /* assignment problems solved */
     uint32_t largest_problem;       /* max(rows, cols) of the largest one */
-    uint32_t solver_overflows;      /* problems larger than solver_capacity, split or solved greedily */
+    uint32_t solver_overflows;      /* cluster modes: clusters that had to leave detections out (more
+                                       than solver_capacity, or a detection in too many clusters) */
     uint32_t appearance_calls;      /* descriptor callback invocations */
     uint32_t appearance_failures;   /* callback returned non-zero */
     uint32_t events_dropped;        /* events beyond the event buffer (never with the default sizing) */
