@@ -87,13 +87,28 @@ static void emit(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int split
     c->trk_off[c->n] = s + n;
 }
 
+/* Bounds of the centres of the tracks trk_idx[s .. s+n). */
+static void centre_bounds(const build_ctx *b, uint32_t s, uint32_t n, float *x0, float *y0, float *x1, float *y1)
+{
+    uint32_t i;
+    *x0 = *y0 = INFINITY;
+    *x1 = *y1 = -INFINITY;
+    for (i = s; i < s + n; i++) {
+        const gentrack_box *x = &b->tr->box[b->c->trk_idx[i]];
+        *x0 = fminf(*x0, x->u);
+        *x1 = fmaxf(*x1, x->u);
+        *y0 = fminf(*y0, x->v);
+        *y1 = fmaxf(*y1, x->v);
+    }
+}
+
 /* Recursive median bisection along the wider axis of the track centres until
  * every part fits the solver (the paper's spatial partition of a crowd).
  * Depth <= log2(max_targets) + 1, so the stack stays bounded. */
 static void bisect(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int split)
 {
     gentrack_clusters *c = b->c;
-    float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    float x0, y0, x1, y1;
     uint32_t i, half;
     int along_x;
 
@@ -101,13 +116,7 @@ static void bisect(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int spl
         emit(b, s, n, label, split);
         return;
     }
-    for (i = s; i < s + n; i++) {
-        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
-        x0 = fminf(x0, x->u);
-        x1 = fmaxf(x1, x->u);
-        y0 = fminf(y0, x->v);
-        y1 = fmaxf(y1, x->v);
-    }
+    centre_bounds(b, s, n, &x0, &y0, &x1, &y1);
     along_x = x1 - x0 >= y1 - y0;
     for (i = s; i < s + n; i++) {
         const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
@@ -126,16 +135,10 @@ static void split_by_regions(build_ctx *b, uint32_t s, uint32_t n, uint32_t labe
     const gentrack_config *cfg = b->cfg;
     gentrack_clusters *c = b->c;
     const uint32_t nx = cfg->region_cols, ny = cfg->region_rows;
-    float x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+    float x0, y0, x1, y1;
     uint32_t i, j;
 
-    for (i = s; i < s + n; i++) {
-        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
-        x0 = fminf(x0, x->u);
-        x1 = fmaxf(x1, x->u);
-        y0 = fminf(y0, x->v);
-        y1 = fmaxf(y1, x->v);
-    }
+    centre_bounds(b, s, n, &x0, &y0, &x1, &y1);
     for (i = s; i < s + n; i++) {
         const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
         const float fx = x1 > x0 ? (x->u - x0) / (x1 - x0) : 0.0f;

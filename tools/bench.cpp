@@ -55,7 +55,9 @@ double pct(std::vector<double> v, double q)
 
 int main(int argc, char **argv)
 {
-    std::string seqdir, det, preset = "street", config, assoc;
+    std::string seqdir, det, preset = "street", config;
+    bool have_assoc = false;
+    uint32_t assoc_mode = GENTRACK_ASSOC_AUTO;
     long frames = 0, repeat = 3;
     uint64_t seed = 1;
     for (int i = 1; i < argc; i++) {
@@ -76,9 +78,13 @@ int main(int argc, char **argv)
         else if (a == "--seed") seed = (uint64_t)parse_long(a, value(), 0);
         else if (a == "--config") config = value();
         else if (a == "--assoc") {
-            assoc = value();
-            if (assoc != "auto" && assoc != "clustered" && assoc != "region" && assoc != "global")
-                die("--assoc: unknown mode '" + assoc + "'; available: auto, clustered, region, global");
+            const std::string m = value();
+            try {
+                assoc_mode = gtk::parse_assoc_mode(m);
+            } catch (const std::exception &e) {
+                die(e.what());
+            }
+            have_assoc = true;
         }
         else die("unknown option '" + a + "' (see --help)");
     }
@@ -115,11 +121,8 @@ int main(int argc, char **argv)
         cfg.image_height = (uint32_t)height;
         if (!config.empty())
             gtk::apply_config_file(config, cfg);
-        if (!assoc.empty())
-            cfg.assoc_mode = assoc == "global"      ? GENTRACK_ASSOC_GLOBAL
-                             : assoc == "clustered" ? GENTRACK_ASSOC_CLUSTERED
-                             : assoc == "region"    ? GENTRACK_ASSOC_REGION
-                                                    : GENTRACK_ASSOC_AUTO;
+        if (have_assoc)
+            cfg.assoc_mode = assoc_mode;
         if (gentrack_status st = gentrack_config_validate(&cfg); st != GENTRACK_OK)
             die(std::string("configuration: ") + gentrack_strerror(st));
         const size_t need = gentrack_mem_size(&cfg);

@@ -396,4 +396,17 @@ std::string format_config(const gentrack_config &cfg)
     return out;
 }
 
+uint32_t parse_assoc_mode(const std::string &name)
+{
+    if (name == "auto")
+        return GENTRACK_ASSOC_AUTO;
+    if (name == "clustered")
+        return GENTRACK_ASSOC_CLUSTERED;
+    if (name == "region")
+        return GENTRACK_ASSOC_REGION;
+    if (name == "global")
+        return GENTRACK_ASSOC_GLOBAL;
+    throw ToolError("--assoc: unknown mode " + quote(name) + "; available: auto, clustered, region, global");
+}
+
 } // namespace gtk

@@ -65,6 +65,10 @@ void check_config(const gentrack_config &cfg, const std::string &origin);
 // same float, e.g. 0.05 rather than 0.0500000007).
 std::string format_config(const gentrack_config &cfg);
 
+// "auto", "clustered", "region" or "global" to a gentrack_assoc_mode; throws
+// ToolError listing the valid names for anything else.
+uint32_t parse_assoc_mode(const std::string &name);
+
 } // namespace gtk
 
 #endif

@@ -56,7 +56,9 @@ const char *kUsage =
     "  --help           this text\n";
 
 struct Options {
-    std::string seq, out, det, video, assoc, config;
+    std::string seq, out, det, video, config;
+    bool have_assoc = false;
+    uint32_t assoc_mode = GENTRACK_ASSOC_AUTO;
     bool have_seed = false;
     uint64_t seed = 0;
     int first = 1, last = 0;  // last 0 = to the end
@@ -109,7 +111,15 @@ Options parse_args(int argc, char **argv)
         else if (a == "--out") o.out = value();
         else if (a == "--det") o.det = value();
         else if (a == "--video") o.video = value();
-        else if (a == "--assoc") o.assoc = value();
+        else if (a == "--assoc") {
+            const std::string m = value();
+            try {
+                o.assoc_mode = gtk::parse_assoc_mode(m);
+            } catch (const std::exception &e) {
+                die(e.what());
+            }
+            o.have_assoc = true;
+        }
         else if (a == "--config") o.config = value();
         else if (a == "--seed") { o.seed = parse_u64(a, value()); o.have_seed = true; }
         else if (a == "--frames") parse_frames(value(), o);
@@ -129,9 +139,6 @@ Options parse_args(int argc, char **argv)
         die("--seq DIR is required (see --help)");
     if (o.out.empty() && !o.print_config)
         die("--out FILE is required (see --help)");
-    if (!o.assoc.empty() && o.assoc != "global" && o.assoc != "clustered" && o.assoc != "region" &&
-        o.assoc != "auto")
-        die("--assoc: unknown mode '" + o.assoc + "'; available: auto, clustered, region, global");
     return o;
 }
 
@@ -286,11 +293,8 @@ int run(const Options &o)
         cfg.seed = o.seed;
     if (!o.config.empty())
         gtk::apply_config_file(o.config, cfg);
-    if (!o.assoc.empty()) // the flag wins over the config file
-        cfg.assoc_mode = o.assoc == "global"      ? GENTRACK_ASSOC_GLOBAL
-                         : o.assoc == "clustered" ? GENTRACK_ASSOC_CLUSTERED
-                         : o.assoc == "region"    ? GENTRACK_ASSOC_REGION
-                                                  : GENTRACK_ASSOC_AUTO;
+    if (o.have_assoc) // the flag wins over the config file
+        cfg.assoc_mode = o.assoc_mode;
     if (o.print_config) {
         std::cout << gtk::format_config(cfg);
         return 0;
