@@ -38,7 +38,7 @@ run_suite() { # dir [setup] [meson test args...]
     fi
 }
 
-summary() { printf '\ngentrack tests: %d passed, %d failed, %d skipped\n' "$passed" "$failed" "$skipped"; }
+summary() { printf '\ngentrack: %d passed, %d failed, %d skipped\n' "$passed" "$failed" "$skipped"; }
 
 setup() { # builddir [options...]; a trailing plain path is the source dir
     d=$1; shift
