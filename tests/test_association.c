@@ -32,6 +32,8 @@
 
 #include <cmocka.h>
 
+#include "test_util.h"
+
 #include "associate.h"
 #include "cluster.h"
 #include "cost.h"
@@ -42,45 +44,6 @@
 /* ---- allocations ------------------------------------------------------------ */
 
 /* Registered, so the teardown frees what a failed assertion left behind. */
-#define MAX_LIVE 64u
-static void *g_live[MAX_LIVE];
-
-static void *t_alloc(size_t n, int zero)
-{
-    void *p = zero ? calloc(1, n ? n : 1) : malloc(n ? n : 1);
-    uint32_t i;
-    assert_non_null(p);
-    for (i = 0; i < MAX_LIVE; i++)
-        if (!g_live[i]) {
-            g_live[i] = p;
-            return p;
-        }
-    free(p);
-    fail_msg("too many live test allocations");
-    return NULL;
-}
-
-static void t_free(void *p)
-{
-    uint32_t i;
-    if (!p)
-        return;
-    for (i = 0; i < MAX_LIVE; i++)
-        if (g_live[i] == p)
-            g_live[i] = NULL;
-    free(p);
-}
-
-static int teardown(void **state)
-{
-    uint32_t i;
-    (void)state;
-    for (i = 0; i < MAX_LIVE; i++) {
-        free(g_live[i]);
-        g_live[i] = NULL;
-    }
-    return 0;
-}
 
 /* ---- the test's own PRNG (splitmix64) --------------------------------------- */
 

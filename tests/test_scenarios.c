@@ -17,6 +17,8 @@
 
 #include <cmocka.h>
 
+#include "test_util.h"
+
 #include "gentrack/gentrack.h"
 #include "scene.h"
 
@@ -24,45 +26,6 @@
 
 /* Test allocations are registered, so the teardown frees them when an
  * assertion leaves a test early (no leak reports after a failure). */
-#define MAX_LIVE 64u
-static void *g_live[MAX_LIVE];
-
-static void *t_calloc(size_t n)
-{
-    void *p = calloc(1, n ? n : 1);
-    uint32_t i;
-    assert_non_null(p);
-    for (i = 0; i < MAX_LIVE; i++)
-        if (!g_live[i]) {
-            g_live[i] = p;
-            return p;
-        }
-    free(p);
-    fail_msg("too many live test allocations");
-    return NULL;
-}
-
-static void t_free(void *p)
-{
-    uint32_t i;
-    if (!p)
-        return;
-    for (i = 0; i < MAX_LIVE; i++)
-        if (g_live[i] == p)
-            g_live[i] = NULL;
-    free(p);
-}
-
-static int teardown(void **state)
-{
-    uint32_t i;
-    (void)state;
-    for (i = 0; i < MAX_LIVE; i++) {
-        free(g_live[i]);
-        g_live[i] = NULL;
-    }
-    return 0;
-}
 
 /* ---- tracker harness ------------------------------------------------------- */
 

@@ -1,11 +1,13 @@
 /* Helpers shared by the cmocka suites: float assertions that print both
- * values, and the tests' own PRNG (splitmix64), independent of src/prng.c.
+ * values, the tests' own PRNG (splitmix64), independent of src/prng.c, and
+ * allocations freed by the teardown.
  * Include after <cmocka.h>. */
 #ifndef GENTRACK_TEST_UTIL_H
 #define GENTRACK_TEST_UTIL_H
 
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 
 #define assert_near(got, want, tol)                                                      \
     do {                                                                                 \
@@ -40,6 +42,50 @@ static inline double sm_unit(uint64_t *s) { return (double)(sm_next(s) >> 11) * 
 static inline float sm_range(uint64_t *s, double lo, double hi)
 {
     return (float)(lo + (hi - lo) * sm_unit(s));
+}
+
+/* Test allocations that a cmocka teardown frees even when an assertion
+ * aborted the test half-way (valgrind then still sees no leak). */
+#define MAX_LIVE 64u
+static void *g_live[MAX_LIVE];
+
+static inline void *t_alloc(size_t n, int zero)
+{
+    void *p = zero ? calloc(1, n ? n : 1) : malloc(n ? n : 1);
+    uint32_t i;
+    assert_non_null(p);
+    for (i = 0; i < MAX_LIVE; i++)
+        if (!g_live[i]) {
+            g_live[i] = p;
+            return p;
+        }
+    free(p);
+    fail_msg("too many live test allocations");
+    return NULL;
+}
+
+static inline void *t_calloc(size_t n) { return t_alloc(n, 1); }
+
+static inline void t_free(void *p)
+{
+    uint32_t i;
+    if (!p)
+        return;
+    for (i = 0; i < MAX_LIVE; i++)
+        if (g_live[i] == p)
+            g_live[i] = NULL;
+    free(p);
+}
+
+static inline int teardown(void **state)
+{
+    uint32_t i;
+    (void)state;
+    for (i = 0; i < MAX_LIVE; i++) {
+        free(g_live[i]);
+        g_live[i] = NULL;
+    }
+    return 0;
 }
 
 #endif
