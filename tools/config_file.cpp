@@ -344,7 +344,7 @@ void apply_config_string(const std::string &key, const std::string &value, gentr
     cfg = next;
 }
 
-void apply_config_file(const std::string &path, gentrack_config &cfg)
+void apply_config_file(const std::string &path, gentrack_config &cfg, bool validate)
 {
     const std::vector<std::string> lines = read_text_lines(path);
     gentrack_config next = cfg;
@@ -363,7 +363,8 @@ void apply_config_file(const std::string &path, gentrack_config &cfg)
         value = trim(value.substr(0, value.find_first_of("#;")));
         set_field(key, value, next, prefix);
     }
-    check_config(next, path);
+    if (validate)
+        check_config(next, path);
     cfg = next;
 }
 

@@ -44,9 +44,11 @@ const std::vector<ConfigField> &config_fields();
 // ToolError "path:line: ..." for a line that is not 'key = value', an unknown
 // key (the message lists every valid key), or a bad value (not a number,
 // negative or beyond 2^32-1 for a u32, not finite for an f32, trailing junk);
-// "path: <gentrack_strerror>" when the result fails gentrack_config_validate;
+// "path: <gentrack_strerror>" when the result fails gentrack_config_validate
+// (only with validate = true: a caller that combines the file with settings
+// from elsewhere validates once, after the last, and can name the origin);
 // "path: ..." when the file cannot be read. On any error cfg is unchanged.
-void apply_config_file(const std::string &path, gentrack_config &cfg);
+void apply_config_file(const std::string &path, gentrack_config &cfg, bool validate = true);
 
 // One setting, e.g. from a command-line "--set key=value". Same key and value
 // checks as a file line, with messages "origin: ..."; cfg is unchanged on

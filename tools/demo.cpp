@@ -61,24 +61,32 @@ struct Options {
     uint32_t assoc_mode = GENTRACK_ASSOC_AUTO;
     bool have_seed = false;
     uint64_t seed = 0;
-    int first = 1, last = 0;  // last 0 = to the end
+    int first = 1, last = 0;  // last 0 = to the end (frame numbers fit an int: --frames checks)
     bool show = false, print_config = false, quiet = false, no_appearance = false;
     bool opencv_hog = false;
 };
 
-[[noreturn]] void die(const std::string &msg)
-{
-    std::cerr << "gentrack-demo: " << msg << "\n";
-    std::exit(2);
-}
+// A fatal error. Thrown, never std::exit(): unwinding runs the destructors,
+// so a ResultsWriter removes its .partial file whatever stopped the run.
+struct Fatal : std::runtime_error {
+    int code;
+    Fatal(const std::string &msg, int c) : std::runtime_error(msg), code(c) {}
+};
 
-uint64_t parse_u64(const std::string &flag, const std::string &v)
+// Bad command line: exit status 2.
+[[noreturn]] void die(const std::string &msg) { throw Fatal(msg, 2); }
+// A failure while running (input, library, output): exit status 1.
+[[noreturn]] void fail(const std::string &msg) { throw Fatal(msg, 1); }
+
+uint64_t parse_u64(const std::string &flag, const std::string &v, uint64_t max = UINT64_MAX)
 {
     char *end = nullptr;
     errno = 0;
     unsigned long long x = std::strtoull(v.c_str(), &end, 10);
     if (v.empty() || *end != '\0' || errno != 0 || v[0] == '-')
         die(flag + " needs a non-negative integer, got '" + v + "'");
+    if (x > max)
+        die(flag + ": " + v + " is larger than " + std::to_string(max));
     return x;
 }
 
@@ -88,8 +96,10 @@ void parse_frames(const std::string &v, Options &o)
     if (colon == std::string::npos)
         die("--frames needs A:B, got '" + v + "'");
     const std::string a = v.substr(0, colon), b = v.substr(colon + 1);
-    o.first = a.empty() ? 1 : (int)parse_u64("--frames", a);
-    o.last = b.empty() ? 0 : (int)parse_u64("--frames", b);
+    // frame numbers are 1..INT_MAX (seqLength's range): anything larger is an
+    // error, never a silent wrap (4294967297 must not become 1)
+    o.first = a.empty() ? 1 : (int)parse_u64("--frames", a, INT_MAX);
+    o.last = b.empty() ? 0 : (int)parse_u64("--frames", b, INT_MAX);
     if (o.first < 1 || (o.last != 0 && o.last < o.first))
         die("--frames A:B needs 1 <= A <= B, got '" + v + "'");
 }
@@ -115,7 +125,7 @@ Options parse_args(int argc, char **argv)
             const std::string m = value();
             try {
                 o.assoc_mode = gtk::parse_assoc_mode(m);
-            } catch (const std::exception &e) {
+            } catch (const gtk::ToolError &e) {
                 die(e.what());
             }
             o.have_assoc = true;
@@ -150,12 +160,18 @@ struct Appearance {
     cv::Mat frame;          // the current frame, for the opencv path
     double seconds = 0.0;
     uint64_t boxes = 0;
+    uint32_t out_len = 0;   // descriptor_len the tracker was configured with
     int length() const { return opencv ? gtk::cv_hog_length() : hog.length(); }
 };
 
 int describe_cb(void *user, const gentrack_rect *boxes, uint32_t n, float *out)
 {
     auto *a = static_cast<Appearance *>(user);
+    // the tracker sized out for n * descriptor_len floats: a descriptor of
+    // another length must never be written there (run() refuses such a
+    // configuration; this is the second line of defence)
+    if ((uint32_t)a->length() != a->out_len)
+        return -1;
     const auto t0 = Clock::now();
     if (a->opencv) {
         const int len = a->length();
@@ -265,6 +281,73 @@ double percentile(std::vector<double> v, double q)
     return v[k];
 }
 
+// The smallest grid_cell with which an image of w x h pixels passes the
+// library's grid label limit (0 when none does).
+uint32_t smallest_grid_cell(const gentrack_config &base)
+{
+    gentrack_config c = base;
+    for (c.grid_cell = 1; c.grid_cell <= std::min(c.image_width, c.image_height); c.grid_cell++)
+        if (gentrack_config_validate(&c) != GENTRACK_ERR_CFG_GRID_CELL)
+            return c.grid_cell;
+    return 0;
+}
+
+// Library defaults, then the sequence's image size, the seed, the config
+// file and --assoc; validated once, with an error that names where the
+// offending value came from. hog_len is the appearance descriptor length
+// (0: motion only).
+gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t hog_len)
+{
+    gentrack_config cfg;
+    gentrack_config_default(&cfg);
+    cfg.image_width = (uint32_t)seq.width;
+    cfg.image_height = (uint32_t)seq.height;
+    cfg.descriptor_len = hog_len;
+    if (o.have_seed)
+        cfg.seed = o.seed;
+    if (!o.config.empty())
+        gtk::apply_config_file(o.config, cfg, false);
+    if (o.have_assoc) // the flag wins over the config file
+        cfg.assoc_mode = o.assoc_mode;
+    if (hog_len > 0 && cfg.descriptor_len != hog_len)
+        fail(o.config + ": descriptor_len = " + std::to_string(cfg.descriptor_len) + ", but the demo's " +
+             (o.opencv_hog ? "cv::HOGDescriptor" : "HoG") + " descriptor has " + std::to_string(hog_len) +
+             " floats per box; leave descriptor_len out (the demo sets it) or run with --no-appearance");
+    const gentrack_status st = gentrack_config_validate(&cfg);
+    if (st == GENTRACK_OK)
+        return cfg;
+    const std::string seqinfo = (fs::path(o.seq) / "seqinfo.ini").string();
+    const std::string image = std::to_string(cfg.image_width) + "x" + std::to_string(cfg.image_height);
+    if (st == GENTRACK_ERR_CFG_GRID_CELL) {
+        const uint32_t need = smallest_grid_cell(cfg);
+        fail(seqinfo + ": the " + image + " image needs grid_cell >= " + std::to_string(need) +
+             " (grid_cell = " + std::to_string(cfg.grid_cell) + " would exceed the occupancy grid's " +
+             std::to_string(GENTRACK_GRID_LABEL_LIMIT) + " labels); set grid_cell in a --config file");
+    }
+    if (st == GENTRACK_ERR_CFG_IMAGE_SIZE)
+        fail(seqinfo + ": image size " + image + ": " + gentrack_strerror(st));
+    fail((o.config.empty() ? std::string("configuration") : o.config) + ": " + gentrack_strerror(st));
+}
+
+// The tracker in an arena of exactly gentrack_mem_size() bytes; an arena
+// the machine cannot allocate is an error naming the size and its origin.
+gentrack_tracker *make_tracker(const gentrack_config &cfg, const Options &o, std::vector<uint64_t> &arena)
+{
+    const size_t need = gentrack_mem_size(&cfg);
+    try {
+        arena.assign((need + 7) / 8, 0);
+    } catch (const std::bad_alloc &) {
+        fail("cannot allocate the tracker's arena of " + std::to_string(need) + " bytes (max_targets " +
+             std::to_string(cfg.max_targets) + ", max_detections " + std::to_string(cfg.max_detections) +
+             ", particles " + std::to_string(cfg.particles) + ", descriptor_len " +
+             std::to_string(cfg.descriptor_len) + (o.config.empty() ? "" : ", from " + o.config) + ")");
+    }
+    gentrack_tracker *trk = nullptr;
+    if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)
+        fail(std::string("gentrack_init: ") + gentrack_strerror(st));
+    return trk;
+}
+
 int run(const Options &o)
 {
     const auto io0 = Clock::now();
@@ -281,36 +364,21 @@ int run(const Options &o)
     const bool have_images = fs::is_directory(imgdir);
     const bool appearance = have_images && !o.no_appearance;
 
-    gentrack_config cfg;
-    gentrack_config_default(&cfg);
-    cfg.image_width = (uint32_t)seq.width;
-    cfg.image_height = (uint32_t)seq.height;
     Appearance app;
     app.opencv = o.opencv_hog;
-    if (appearance)
-        cfg.descriptor_len = (uint32_t)app.length();
-    if (o.have_seed)
-        cfg.seed = o.seed;
-    if (!o.config.empty())
-        gtk::apply_config_file(o.config, cfg);
-    if (o.have_assoc) // the flag wins over the config file
-        cfg.assoc_mode = o.assoc_mode;
+    const gentrack_config cfg = make_config(o, seq, appearance ? (uint32_t)app.length() : 0u);
     if (o.print_config) {
         std::cout << gtk::format_config(cfg);
         return 0;
     }
-    if (gentrack_status st = gentrack_config_validate(&cfg); st != GENTRACK_OK)
-        die(std::string("configuration: ") + gentrack_strerror(st));
     if ((uint32_t)dets.max_per_frame > cfg.max_detections)
         std::cerr << "gentrack-demo: warning: up to " << dets.max_per_frame
                   << " detections in a frame but max_detections = " << cfg.max_detections
                   << "; the tracker keeps the most confident and counts the rest\n";
 
-    const size_t need = gentrack_mem_size(&cfg);
-    std::vector<uint64_t> arena((need + 7) / 8);
-    gentrack_tracker *trk = nullptr;
-    if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)
-        die(std::string("gentrack_init: ") + gentrack_strerror(st));
+    std::vector<uint64_t> arena;
+    gentrack_tracker *trk = make_tracker(cfg, o, arena);
+    app.out_len = cfg.descriptor_len;
     if (appearance)
         gentrack_set_appearance(trk, describe_cb, &app);
     if (!o.quiet)
@@ -323,7 +391,7 @@ int run(const Options &o)
 
     const int first = o.first, last = o.last == 0 ? seq.seq_length : std::min(o.last, seq.seq_length);
     if (first > last)
-        die("--frames selects no frame of this " + std::to_string(seq.seq_length) + "-frame sequence");
+        fail("--frames selects no frame of this " + std::to_string(seq.seq_length) + "-frame sequence");
 
     gtk::ResultsWriter writer(o.out);
     cv::VideoWriter video;
@@ -333,16 +401,24 @@ int run(const Options &o)
         if (fs::path(o.video).has_parent_path())
             fs::create_directories(fs::path(o.video).parent_path());
         if (!video.open(o.video, fourcc, seq.frame_rate, cv::Size(seq.width, seq.height)))
-            die("cannot open video writer for '" + o.video + "'");
+            fail("cannot open video writer for '" + o.video + "'");
     }
 
     Progress progress{!o.quiet && isatty(STDERR_FILENO), Clock::now(), last - first + 1};
     std::vector<double> step_ms;
+    uint32_t live_tracks = 0;
     std::set<uint32_t> ids_born, ids_confirmed, ids_reported;
     uint64_t dropped = 0, rejected = 0, refused = 0;
     cv::Mat img;
-    for (int f = first; f <= last; f++) {
-        const auto &fd = frames[(size_t)f - 1];
+    for (int k = 0; k <= last - first; k++) { // no overflow when last = INT_MAX
+        const int f = first + k;
+        static const std::vector<gentrack_detection> no_dets;
+        const bool past_dets = (size_t)f > frames.size();
+        const auto &fd = past_dets ? no_dets : frames[(size_t)f - 1];
+        // after the last detection, once every track has ended, the remaining
+        // frames cannot add a result row: stop, unless frames are drawn
+        if (past_dets && live_tracks == 0 && !video.isOpened() && !o.show)
+            break;
         if (appearance || video.isOpened() || o.show) {
             const auto t0 = Clock::now();
             char name[32];
@@ -350,7 +426,7 @@ int run(const Options &o)
             const fs::path p = imgdir / (std::string(name) + seq.im_ext);
             img = have_images ? cv::imread(p.string(), cv::IMREAD_COLOR) : cv::Mat();
             if (have_images && img.empty())
-                die("cannot read image '" + p.string() + "'");
+                fail("cannot read image '" + p.string() + "'");
             if (!have_images)
                 img = cv::Mat(seq.height, seq.width, CV_8UC3, cv::Scalar(40, 40, 40));
             io_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -370,8 +446,9 @@ int run(const Options &o)
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() -
                           (app.seconds - hog_before) * 1e3;
         if (st != GENTRACK_OK)
-            die("frame " + std::to_string(f) + ": gentrack_step: " + gentrack_strerror(st));
+            fail("frame " + std::to_string(f) + ": gentrack_step: " + gentrack_strerror(st));
         step_ms.push_back(ms);
+        live_tracks = res.n_tracks;
         dropped += res.counters.detections_dropped;
         rejected += res.counters.detections_rejected;
         refused += res.counters.births_refused;
@@ -425,9 +502,14 @@ int run(const Options &o)
 
 int main(int argc, char **argv)
 {
-    const Options o = parse_args(argc, argv);
     try {
-        return run(o);
+        return run(parse_args(argc, argv));
+    } catch (const Fatal &e) {
+        std::cerr << "gentrack-demo: " << e.what() << "\n";
+        return e.code;
+    } catch (const std::bad_alloc &) {
+        std::cerr << "gentrack-demo: out of memory\n";
+        return 1;
     } catch (const std::exception &e) {
         std::cerr << "gentrack-demo: " << e.what() << "\n";
         return 1;

@@ -437,12 +437,12 @@ DetFile read_detections(const std::string &path, const SeqInfo &seq)
 
 std::vector<std::vector<gentrack_detection>> by_frame(const DetFile &file, int seq_length)
 {
-    int n = seq_length;
-    if (n <= 0) {
-        n = 0;
-        for (const DetRow &r : file.rows)
+    // sized by the detections, never by seqLength alone: a seqinfo.ini that
+    // claims 2e9 frames must not make a 30-frame det.txt allocate gigabytes
+    int n = 0;
+    for (const DetRow &r : file.rows)
+        if (seq_length <= 0 || r.frame <= seq_length)
             n = std::max(n, r.frame);
-    }
     std::vector<std::vector<gentrack_detection>> frames(static_cast<std::size_t>(n));
     for (const DetRow &r : file.rows)
         if (r.frame >= 1 && r.frame <= n)

@@ -105,10 +105,12 @@ struct DetFile {
  */
 DetFile read_detections(const std::string &path, const SeqInfo &seq);
 
-// Detections grouped by frame: element 0 holds frame 1, element seq_length - 1
-// frame seq_length, in file order within a frame. Rows beyond seq_length are
-// left out (so a tool can process a prefix); seq_length <= 0 means "up to the
-// last frame with a detection".
+// Detections grouped by frame: element 0 holds frame 1, in file order within
+// a frame, up to the last frame that has a detection (and at most seq_length
+// frames: rows beyond it are left out, so a tool can process a prefix;
+// seq_length <= 0 means no limit). Frames after the last element have no
+// detections: callers treat an index past the end as an empty frame, so
+// memory follows the detections, not the seqLength a seqinfo.ini claims.
 std::vector<std::vector<gentrack_detection>> by_frame(const DetFile &file, int seq_length);
 
 // ---- results ------------------------------------------------------------------

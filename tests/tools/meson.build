@@ -5,3 +5,5 @@ test('config-file', executable('test_config_file', 'test_config_file.cpp', depen
 test('sim', executable('test_sim', 'test_sim.cpp', dependencies : [tools_common_dep, cmocka_dep], override_options : ['cpp_std=c++17']), suite : ['tools', 'opencv'])
 test('e2e', find_program('test_e2e.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'scripts'], timeout : 300)
 test('modes-mot17', find_program('test_modes_mot17.sh'), args : [meson.project_build_root() / 'tools'], env : ['GENTRACK_EVAL=' + meson.project_source_root() / 'tools' / 'gentrack-eval'], depends : [gentrack_demo], suite : ['tools', 'scripts'], timeout : 600)
+# hostile inputs to the demo; suite opencv keeps it out of valgrind and in the ASan build
+test('demo-input', find_program('test_demo_input.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'opencv'], timeout : 300)

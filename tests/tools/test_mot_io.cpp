@@ -244,14 +244,14 @@ void test_det_good(void **state)
                 d.rows[5].det.confidence == 0.5f);
 
     const auto frames_v = gtk::by_frame(d, 10);
-    assert_int_equal(frames_v.size(), 10);
+    assert_int_equal(frames_v.size(), 4); // frames 5..10 have no detections
     assert_int_equal(frames_v[0].size(), 2);
     assert_int_equal(frames_v[1].size(), 0);
     assert_int_equal(frames_v[2].size(), 3);
     assert_int_equal(frames_v[3].size(), 1);
     assert_true(frames_v[0][1].x == 100.0f && frames_v[2][2].x == 1.0f);
-    for (int i = 4; i < 10; i++)
-        assert_int_equal(frames_v[i].size(), 0);
+    // a seqinfo.ini that claims 2e9 frames costs nothing for a short det.txt
+    assert_int_equal(gtk::by_frame(d, 2000000000).size(), 4);
     assert_int_equal(gtk::by_frame(d, 0).size(), 4); // up to the last frame with detections
     const auto prefix = gtk::by_frame(d, 2);        // a prefix drops the rest
     assert_int_equal(prefix.size(), 2);
