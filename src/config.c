@@ -26,11 +26,20 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->solver_capacity = 128;
     cfg->max_age = 30;
     cfg->confirm_hits = 2;
-    cfg->max_coast = 20;
     cfg->assoc_mode = GENTRACK_ASSOC_AUTO;
     cfg->region_cols = 3;
     cfg->region_rows = 2;
     cfg->shared_top_n = 0;
+
+    /* time and motion: defaults in seconds, so they hold at any frame rate
+     * (docs/parameters.md says which depart from the paper and why) */
+    cfg->frame_rate = 30.0f;
+    cfg->max_coast_s = 1.0f;
+    cfg->report_coast_s = 0.17f;
+    cfg->velocity_model = GENTRACK_VELOCITY_FILTER;
+    cfg->coast_model = GENTRACK_COAST_VELOCITY;
+    cfg->filter_gain_x = 0.5f;
+    cfg->filter_gain_v = 0.1f;
 
     cfg->eps_x = 0.05f;
     cfg->eps_v = 0.02f;
@@ -39,6 +48,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->umax_x = 1.0f;
     cfg->umax_v = 1.0f;
     cfg->vmax = 0.25f;
+    cfg->coast_spread = 9.0f;
 
     cfg->sigma_h = 0.5f;
     cfg->sigma_p = 0.3f;
@@ -55,8 +65,8 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->lambda_p = 0.5f;
     cfg->lambda_d = 0.45f;
     cfg->lambda_h = 0.05f;
-    cfg->sigma_u = 0.7f;
-    cfg->sigma_d = 0.3f;
+    cfg->sigma_u = 0.85f;
+    cfg->sigma_d = 0.15f;
     cfg->iou_height_weight = 0.1f;
     cfg->cost_ceiling = 0.45f;
 
@@ -69,8 +79,9 @@ void gentrack_config_default(gentrack_config *cfg)
 
     cfg->grid_inflate = 0.25f;
     cfg->lambda_D = 1.5f;
+    cfg->size_gate = 1.3f;
 
-    cfg->birth_confidence = 0.7f;
+    cfg->birth_confidence = 0.8f;
     cfg->report_penalty = 0.0f;
 
     cfg->n_entrances = 0;
@@ -99,6 +110,11 @@ static int sums_to_one(float a, float b, float c)
 static int in_range_u32(uint32_t x, uint32_t lo, uint32_t hi)
 {
     return x >= lo && x <= hi;
+}
+
+static int in_range_f(float x, float lo, float hi)
+{
+    return isfinite(x) && x >= lo && x <= hi;
 }
 
 gentrack_status gentrack_config_validate(const gentrack_config *cfg)
@@ -135,15 +151,21 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         return GENTRACK_ERR_CFG_MAX_AGE;
     if (!in_range_u32(cfg->confirm_hits, 1, cfg->max_age))
         return GENTRACK_ERR_CFG_CONFIRM_HITS;
-    if (!in_range_u32(cfg->max_coast, 1, GENTRACK_MAX_AGE_LIMIT))
-        return GENTRACK_ERR_CFG_MAX_COAST;
     if (cfg->assoc_mode > GENTRACK_ASSOC_AUTO || !in_range_u32(cfg->region_cols, 1, 16) ||
         !in_range_u32(cfg->region_rows, 1, 16) || cfg->shared_top_n > cfg->solver_capacity)
         return GENTRACK_ERR_CFG_ASSOC_MODE;
 
+    if (!in_range_f(cfg->frame_rate, GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX))
+        return GENTRACK_ERR_CFG_FRAME_RATE;
+    if (!in_range_f(cfg->max_coast_s, 0.0f, GENTRACK_MAX_COAST_S_LIMIT) || cfg->max_coast_s == 0.0f)
+        return GENTRACK_ERR_CFG_MAX_COAST;
+    if (cfg->velocity_model > GENTRACK_VELOCITY_REGRESSION || cfg->coast_model > GENTRACK_COAST_PAPER ||
+        !in_range_f(cfg->filter_gain_x, 0.0f, 1.0f) || cfg->filter_gain_x == 0.0f ||
+        !in_range_f(cfg->filter_gain_v, 0.0f, 1.0f))
+        return GENTRACK_ERR_CFG_MOTION_MODEL;
     if (!finite_nonneg(cfg->eps_x) || !finite_nonneg(cfg->eps_v) || !finite_nonneg(cfg->umax_x) ||
         !finite_nonneg(cfg->umax_v) || !finite_nonneg(cfg->vmax) ||
-        !sums_to_one(cfg->lambda_x, cfg->lambda_v, 0.0f))
+        !sums_to_one(cfg->lambda_x, cfg->lambda_v, 0.0f) || !in_range_f(cfg->coast_spread, 0.0f, 1000.0f))
         return GENTRACK_ERR_CFG_SAMPLING;
     if (!sums_to_one(cfg->sigma_h, cfg->sigma_p, cfg->sigma_i))
         return GENTRACK_ERR_CFG_PSO_WEIGHTS;
@@ -166,9 +188,11 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         return GENTRACK_ERR_CFG_WEAK_UPDATE;
     if (!isfinite(cfg->grid_inflate) || cfg->grid_inflate < 0.0f || cfg->grid_inflate > 4.0f)
         return GENTRACK_ERR_CFG_GRID_INFLATE;
-    if (!isfinite(cfg->lambda_D) || cfg->lambda_D <= 1.0f)
+    if (!isfinite(cfg->lambda_D) || cfg->lambda_D <= 1.0f ||
+        !(cfg->size_gate == 0.0f || in_range_f(cfg->size_gate, 1.0f, 100.0f)))
         return GENTRACK_ERR_CFG_MASK_RADIUS;
-    if (!in_unit(cfg->birth_confidence) || !in_unit(cfg->report_penalty))
+    if (!in_unit(cfg->birth_confidence) || !in_unit(cfg->report_penalty) ||
+        !in_range_f(cfg->report_coast_s, 0.0f, cfg->max_coast_s))
         return GENTRACK_ERR_CFG_LIFECYCLE;
     if (cfg->n_entrances > GENTRACK_MAX_ENTRANCES)
         return GENTRACK_ERR_CFG_ENTRANCES;

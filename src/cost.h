@@ -6,8 +6,9 @@
 #include "state.h"
 
 /* eq.12: 1 when the track's reference centre lies within lambda_D * diagonal
- * of the detection from the detection's centre, else 0 (also for invalid
- * boxes). The reference is the track's prediction for this frame. */
+ * of the detection from the detection's centre and (size_gate > 0) neither
+ * height exceeds size_gate times the other, else 0 (also for invalid boxes).
+ * The reference is the track's prediction for this frame. */
 int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det);
 
 /* eq.6: C_m = sigma_u * (1 - IoU_comb) + sigma_d * C_d, in [0, 1]. */

@@ -24,7 +24,7 @@ void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb)
 }
 
 void gentrack_sample_particles(const gentrack_config *cfg, gentrack_rng *rng, const gentrack_box *x,
-                               const float v[4], gentrack_particles *p, uint32_t t)
+                               const float v[4], gentrack_particles *p, uint32_t t, float spread)
 {
     const uint32_t S = p->per_target;
     const float base[4] = {x->u, x->v, x->w, x->h};
@@ -34,6 +34,10 @@ void gentrack_sample_particles(const gentrack_config *cfg, gentrack_rng *rng, co
     int k;
 
     gentrack_motion_bounds_of(cfg, x, &mb);
+    for (k = 0; k < 4; k++) {
+        mb.ux[k] *= spread;
+        mb.uv[k] *= spread;
+    }
     for (s = 0; s < S; s++) {
         const uint32_t i = t * S + s;
         float vs[4];

@@ -26,10 +26,12 @@ void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb);
  * eq.1 for track t: S particles around its previous state X with velocity V:
  *   V_s = clamp(V + eps_v * U_V),          U_V in (-U_V^max, U_V^max)
  *   X_s = X + lambda_v * V_s + lambda_x * eps_x * U_X,  U_X in (-U_X^max, U_X^max)
+ * with both U^max scaled by spread (>= 1: 1 + coast_spread * seconds coasted,
+ * so the particles of a coasting track cover its growing uncertainty).
  * Sizes are kept >= GENTRACK_MIN_SIDE. PSO velocities start at 0 and the
  * personal bests at the sampled positions (their fitness is set by pso.c).
  */
 void gentrack_sample_particles(const gentrack_config *cfg, gentrack_rng *rng, const gentrack_box *x,
-                               const float v[4], gentrack_particles *p, uint32_t t);
+                               const float v[4], gentrack_particles *p, uint32_t t, float spread);
 
 #endif

@@ -41,11 +41,12 @@ const char *gentrack_strerror(gentrack_status status)
         return "config: solver_capacity must be in [1, GENTRACK_SOLVER_LIMIT]";
     case GENTRACK_ERR_CFG_MAX_AGE: return "config: max_age must be in [1, GENTRACK_MAX_AGE_LIMIT]";
     case GENTRACK_ERR_CFG_CONFIRM_HITS: return "config: confirm_hits must be in [1, max_age]";
-    case GENTRACK_ERR_CFG_MAX_COAST: return "config: max_coast must be in [1, GENTRACK_MAX_AGE_LIMIT]";
+    case GENTRACK_ERR_CFG_MAX_COAST: return "config: max_coast_s must be in (0, GENTRACK_MAX_COAST_S_LIMIT] seconds";
     case GENTRACK_ERR_CFG_ASSOC_MODE:
         return "config: assoc_mode must be a gentrack_assoc_mode, region_cols/rows in [1, 16], shared_top_n <= solver_capacity";
     case GENTRACK_ERR_CFG_SAMPLING:
-        return "config: eq.1 needs eps_x, eps_v, umax_x, umax_v, vmax >= 0 and lambda_x + lambda_v = 1";
+        return "config: eq.1 needs eps_x, eps_v, umax_x, umax_v, vmax >= 0, lambda_x + lambda_v = 1 and "
+               "coast_spread in [0, 1000]";
     case GENTRACK_ERR_CFG_PSO_WEIGHTS: return "config: eq.2 needs sigma_h, sigma_p, sigma_i >= 0 summing to 1";
     case GENTRACK_ERR_CFG_FITNESS_WEIGHTS:
         return "config: eq.3 needs lambda_s, lambda_m >= 0 summing to 1 and motion_norm > 0";
@@ -59,10 +60,15 @@ const char *gentrack_strerror(gentrack_status status)
     case GENTRACK_ERR_CFG_WEAK_UPDATE:
         return "config: eq.7-9 need rho_re, sigma_g, entrance_penalty in [0, 1], eta > 1, delta_d in [-1, 1], tau_v >= 0";
     case GENTRACK_ERR_CFG_GRID_INFLATE: return "config: eq.11 needs grid_inflate in [0, 4]";
-    case GENTRACK_ERR_CFG_MASK_RADIUS: return "config: eq.12 needs lambda_D > 1";
-    case GENTRACK_ERR_CFG_LIFECYCLE: return "config: birth_confidence and report_penalty must be in [0, 1]";
+    case GENTRACK_ERR_CFG_MASK_RADIUS: return "config: eq.12 needs lambda_D > 1 and size_gate 0 or in [1, 100]";
+    case GENTRACK_ERR_CFG_LIFECYCLE:
+        return "config: birth_confidence and report_penalty must be in [0, 1], report_coast_s in [0, max_coast_s]";
     case GENTRACK_ERR_CFG_ENTRANCES:
         return "config: n_entrances must be at most GENTRACK_MAX_ENTRANCES with finite, non-negative areas";
+    case GENTRACK_ERR_CFG_FRAME_RATE:
+        return "config: frame_rate must be in [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] frames per second";
+    case GENTRACK_ERR_CFG_MOTION_MODEL:
+        return "config: velocity_model and coast_model must be known, filter_gain_x in (0, 1], filter_gain_v in [0, 1]";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";

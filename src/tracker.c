@@ -370,8 +370,11 @@ static void refine_particles(gentrack_tracker *trk, int appearance, gentrack_cou
     c.p = &trk->particles;
     c.desc_len = cfg->descriptor_len;
     c.chi = gentrack_pso_constriction(cfg->pso_c1, cfg->pso_c2);
-    for (t = 0; t < tr->n; t++)
-        gentrack_sample_particles(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], c.p, t);
+    for (t = 0; t < tr->n; t++) {
+        /* a coasting track's position grows uncertain: its particles spread */
+        const float spread = 1.0f + cfg->coast_spread * (float)tr->unmatched[t] / cfg->frame_rate;
+        gentrack_sample_particles(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], c.p, t, spread);
+    }
     if (appearance) {
         appearance = describe_particles(trk, ctr);
         if (appearance)
@@ -416,6 +419,7 @@ static void write_result(gentrack_tracker *trk, uint32_t frame, uint32_t n_event
 {
     const gentrack_config *cfg = &trk->cfg;
     const gentrack_tracks *tr = &trk->tracks;
+    const uint32_t report_frames = gentrack_report_frames(cfg);
     uint32_t t;
     for (t = 0; t < tr->n; t++) {
         gentrack_track *o = &trk->out_tracks[t];
@@ -436,8 +440,8 @@ static void write_result(gentrack_tracker *trk, uint32_t frame, uint32_t n_event
         o->cluster_id = tr->cluster[t];
         o->kind = tr->kind[t];
         o->confirmed = tr->confirmed[t];
-        o->reported = tr->confirmed[t] &&
-                      (tr->kind[t] != GENTRACK_TRACK_WEAK || tr->pen[t] < cfg->report_penalty);
+        o->reported = tr->confirmed[t] && (tr->kind[t] != GENTRACK_TRACK_WEAK || tr->pen[t] < cfg->report_penalty ||
+                                           tr->unmatched[t] <= report_frames);
         o->reserved_ = 0;
     }
     out->frame = frame;
@@ -505,6 +509,7 @@ gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *d
     uc.ctr = &ctr;
     uc.remove = trk->remove;
     uc.desc_len = appearance ? cfg->descriptor_len : 0;
+    uc.coast_frames = gentrack_coast_frames(cfg);
     gentrack_update_tracks(&uc);
 
     trk->frames++;

@@ -53,6 +53,22 @@ float gentrack_entrance_penalty(const gentrack_config *cfg, float u, float v)
     return 0.0f;
 }
 
+/* Frame counts from seconds: a product a hair above an integer (1.0 s at
+ * 30 fps = 30.000002) must not round to the next frame. */
+#define FRAME_SLACK 1e-3f
+
+uint32_t gentrack_coast_frames(const gentrack_config *cfg)
+{
+    const float f = ceilf(cfg->max_coast_s * cfg->frame_rate - FRAME_SLACK);
+    return f < 1.0f ? 1u : (uint32_t)f; /* validated: at most 3.6e6 */
+}
+
+uint32_t gentrack_report_frames(const gentrack_config *cfg)
+{
+    const float f = floorf(cfg->report_coast_s * cfg->frame_rate + FRAME_SLACK);
+    return f < 0.0f ? 0u : (uint32_t)f;
+}
+
 float gentrack_median(float *x, uint32_t n)
 {
     uint32_t i, j;
@@ -88,7 +104,11 @@ static void update_strong(gentrack_update_ctx *c, uint32_t t)
     const uint32_t k = (uint32_t)tr->det[t];
     if (tr->kind[t] == GENTRACK_TRACK_WEAK)
         emit(c, tr->id[t], GENTRACK_EVENT_RECOVERED);
-    tr->box[t] = c->d->box[k];
+    if (c->cfg->velocity_model == GENTRACK_VELOCITY_FILTER)
+        gentrack_velocity_filter(c->cfg, &tr->prev[t], &tr->pred[t], &c->d->box[k], tr->hits[t], tr->unmatched[t],
+                                 &tr->box[t], &tr->vel[4 * t]);
+    else
+        tr->box[t] = c->d->box[k]; /* the paper: a strong track adopts its detection */
     tr->pen[t] = 0.0f;
     tr->age[t] = 0.0f;
     tr->unmatched[t] = 0;
@@ -103,7 +123,8 @@ static void update_strong(gentrack_update_ctx *c, uint32_t t)
     adopt_descriptor(c, t, k, 0);
 }
 
-/* eq.8-9 position of weak track t; its size stays (no scale drift). */
+/* Position of weak track t (coast_model: its velocity, or eq.8-9); its size
+ * stays (no scale drift). */
 static void move_weak(gentrack_update_ctx *c, uint32_t t)
 {
     const gentrack_config *cfg = c->cfg;
@@ -114,6 +135,11 @@ static void move_weak(gentrack_update_ctx *c, uint32_t t)
     float pu[GENTRACK_MAX_NEIGHBOURS], pv[GENTRACK_MAX_NEIGHBOURS];
     uint32_t k, nb = 0;
 
+    if (cfg->coast_model == GENTRACK_COAST_VELOCITY) {
+        tr->box[t].u = tr->prev[t].u + vel[0];
+        tr->box[t].v = tr->prev[t].v + vel[1];
+        return;
+    }
     for (k = 0; k < tr->n_nei[t]; k++) {
         const uint32_t j = tr->nei[t * GENTRACK_MAX_NEIGHBOURS + k];
         if (tr->det[j] < 0)
@@ -179,7 +205,7 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
     move_weak(c, t);
     /* eq.10, and the coast limit that bounds a weak track's life whatever
      * its fitness */
-    if (tr->age[t] >= dmax || tr->unmatched[t] >= cfg->max_coast)
+    if (tr->age[t] >= dmax || tr->unmatched[t] >= c->coast_frames)
         c->remove[t] = 1;
 }
 
@@ -290,7 +316,10 @@ void gentrack_update_tracks(gentrack_update_ctx *c)
         if (c->remove[t])
             continue;
         gentrack_history_push(tr, t, H, &tr->box[t]);
-        gentrack_velocity_regress(tr, t, H, cfg->regression_window, &tr->vel[4 * t]);
+        /* the filter updated the velocity of strong tracks already and keeps
+         * that of weak ones */
+        if (cfg->velocity_model == GENTRACK_VELOCITY_REGRESSION)
+            gentrack_velocity_regress(tr, t, H, cfg->regression_window, &tr->vel[4 * t]);
         gentrack_motion_bounds_of(cfg, &tr->box[t], &mb);
         gentrack_clamp_velocity(&tr->vel[4 * t], &mb);
     }

@@ -17,6 +17,7 @@ typedef struct gentrack_update_ctx {
     gentrack_counters *ctr;
     uint8_t *remove;        /* scratch flag per track */
     uint32_t desc_len;      /* A when appearance ran this frame, else 0 */
+    uint32_t coast_frames;  /* gentrack_coast_frames(cfg) */
 } gentrack_update_ctx;
 
 /* Recovery trust zeta of eq.7: sign(rho_re - f_g + Delta_e) with strong
@@ -28,6 +29,14 @@ float gentrack_weak_delta(const gentrack_config *cfg, uint32_t l, float f_g, flo
 
 /* Delta_e: entrance_penalty when (u, v) lies in a configured entrance area. */
 float gentrack_entrance_penalty(const gentrack_config *cfg, float u, float v);
+
+/* Unmatched frames after which a weak track is removed: max_coast_s at
+ * frame_rate, rounded up, at least 1. */
+uint32_t gentrack_coast_frames(const gentrack_config *cfg);
+
+/* A confirmed weak track is reported while it has coasted at most this many
+ * frames: report_coast_s at frame_rate, rounded down (0: never by time). */
+uint32_t gentrack_report_frames(const gentrack_config *cfg);
 
 /* Median of n floats (sorted in place; n >= 1). */
 float gentrack_median(float *x, uint32_t n);

@@ -1,5 +1,27 @@
 #include "velocity.h"
 
+void gentrack_velocity_filter(const gentrack_config *cfg, const gentrack_box *prev, const gentrack_box *pred,
+                              const gentrack_box *z, uint32_t hits, uint32_t gap, gentrack_box *box, float v[4])
+{
+    const float steps = (float)gap + 1.0f;
+    if (hits <= 1u) {
+        *box = *z;
+        v[0] = (z->u - prev->u) / steps;
+        v[1] = (z->v - prev->v) / steps;
+    } else {
+        const float a = cfg->filter_gain_x, b = cfg->filter_gain_v;
+        const float ru = z->u - pred->u, rv = z->v - pred->v;
+        box->u = pred->u + a * ru;
+        box->v = pred->v + a * rv;
+        box->w = pred->w + a * (z->w - pred->w);
+        box->h = pred->h + a * (z->h - pred->h);
+        v[0] += b * ru / steps;
+        v[1] += b * rv / steps;
+    }
+    v[2] = 0.0f;
+    v[3] = 0.0f;
+}
+
 void gentrack_history_push(gentrack_tracks *tr, uint32_t t, uint32_t H, const gentrack_box *box)
 {
     uint32_t head = tr->hist_len[t] == 0 ? 0 : (tr->hist_head[t] + 1u) % H;

@@ -52,6 +52,14 @@ static void test_defaults_sum_to_one(void **state)
         assert_int_equal(gentrack_mem_size(&c_), 0);                                 \
     } while (0)
 
+#define EXPECT_VALID(field, value)                                                   \
+    do {                                                                             \
+        gentrack_config c_ = base();                                                 \
+        c_.field = value;                                                            \
+        assert_int_equal(gentrack_config_validate(&c_), GENTRACK_OK);                \
+        assert_true(gentrack_mem_size(&c_) > 0);                                     \
+    } while (0)
+
 static void test_capacities(void **state)
 {
     (void)state;
@@ -79,12 +87,51 @@ static void test_capacities(void **state)
     EXPECT(max_age, GENTRACK_MAX_AGE_LIMIT + 1, GENTRACK_ERR_CFG_MAX_AGE);
     EXPECT(confirm_hits, 0, GENTRACK_ERR_CFG_CONFIRM_HITS);
     EXPECT(confirm_hits, 31, GENTRACK_ERR_CFG_CONFIRM_HITS); /* > max_age 30 */
-    EXPECT(max_coast, 0, GENTRACK_ERR_CFG_MAX_COAST);
     EXPECT(assoc_mode, 4, GENTRACK_ERR_CFG_ASSOC_MODE);
     EXPECT(region_cols, 0, GENTRACK_ERR_CFG_ASSOC_MODE);
     EXPECT(region_rows, 17, GENTRACK_ERR_CFG_ASSOC_MODE);
     EXPECT(shared_top_n, 129, GENTRACK_ERR_CFG_ASSOC_MODE); /* > solver_capacity 128 */
-    EXPECT(max_coast, GENTRACK_MAX_AGE_LIMIT + 1, GENTRACK_ERR_CFG_MAX_COAST);
+}
+
+/* Time and motion fields: every bad value gets its own code. */
+static void test_time_and_motion(void **state)
+{
+    (void)state;
+    EXPECT(frame_rate, 0.0f, GENTRACK_ERR_CFG_FRAME_RATE);
+    EXPECT(frame_rate, 0.05f, GENTRACK_ERR_CFG_FRAME_RATE);
+    EXPECT(frame_rate, 1000.5f, GENTRACK_ERR_CFG_FRAME_RATE);
+    EXPECT(frame_rate, NAN, GENTRACK_ERR_CFG_FRAME_RATE);
+    EXPECT(frame_rate, -30.0f, GENTRACK_ERR_CFG_FRAME_RATE);
+    EXPECT(max_coast_s, 0.0f, GENTRACK_ERR_CFG_MAX_COAST);
+    EXPECT(max_coast_s, -1.0f, GENTRACK_ERR_CFG_MAX_COAST);
+    EXPECT(max_coast_s, 3601.0f, GENTRACK_ERR_CFG_MAX_COAST);
+    EXPECT(max_coast_s, INFINITY, GENTRACK_ERR_CFG_MAX_COAST);
+    EXPECT(report_coast_s, -0.1f, GENTRACK_ERR_CFG_LIFECYCLE);
+    EXPECT(report_coast_s, 1.5f, GENTRACK_ERR_CFG_LIFECYCLE); /* > max_coast_s 1 */
+    EXPECT(report_coast_s, NAN, GENTRACK_ERR_CFG_LIFECYCLE);
+    EXPECT(velocity_model, 2, GENTRACK_ERR_CFG_MOTION_MODEL);
+    EXPECT(coast_model, 2, GENTRACK_ERR_CFG_MOTION_MODEL);
+    EXPECT(filter_gain_x, 0.0f, GENTRACK_ERR_CFG_MOTION_MODEL);
+    EXPECT(filter_gain_x, 1.01f, GENTRACK_ERR_CFG_MOTION_MODEL);
+    EXPECT(filter_gain_v, -0.1f, GENTRACK_ERR_CFG_MOTION_MODEL);
+    EXPECT(filter_gain_v, NAN, GENTRACK_ERR_CFG_MOTION_MODEL);
+    EXPECT(coast_spread, -1.0f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(coast_spread, 1001.0f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(size_gate, 0.5f, GENTRACK_ERR_CFG_MASK_RADIUS); /* 0 or >= 1 */
+    EXPECT(size_gate, 101.0f, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(size_gate, NAN, GENTRACK_ERR_CFG_MASK_RADIUS);
+    /* the edges of each range are valid */
+    EXPECT_VALID(frame_rate, GENTRACK_FRAME_RATE_MIN);
+    EXPECT_VALID(frame_rate, GENTRACK_FRAME_RATE_MAX);
+    EXPECT_VALID(max_coast_s, GENTRACK_MAX_COAST_S_LIMIT);
+    EXPECT_VALID(report_coast_s, 0.0f);
+    EXPECT_VALID(report_coast_s, 1.0f);
+    EXPECT_VALID(filter_gain_x, 1.0f);
+    EXPECT_VALID(filter_gain_v, 0.0f);
+    EXPECT_VALID(size_gate, 0.0f);
+    EXPECT_VALID(size_gate, 1.0f);
+    EXPECT_VALID(velocity_model, GENTRACK_VELOCITY_REGRESSION);
+    EXPECT_VALID(coast_model, GENTRACK_COAST_PAPER);
 }
 
 static void test_weights(void **state)
@@ -187,6 +234,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_valid),   cmocka_unit_test(test_defaults_sum_to_one),
         cmocka_unit_test(test_capacities),       cmocka_unit_test(test_weights),
+        cmocka_unit_test(test_time_and_motion),
         cmocka_unit_test(test_entrances),        cmocka_unit_test(test_sum_tolerance),
         cmocka_unit_test(test_strerror),         cmocka_unit_test(test_version),
     };

@@ -78,6 +78,20 @@ static gentrack_config cfg_small(void)
     return c;
 }
 
+/* The coast limit in frames (documented: max_coast_s at frame_rate, rounded
+ * up), and setting it from a frame count. */
+static uint32_t coast_frames(const gentrack_config *c)
+{
+    return (uint32_t)ceilf(c->max_coast_s * c->frame_rate - 1e-3f);
+}
+
+static void set_coast_frames(gentrack_config *c, uint32_t n)
+{
+    c->max_coast_s = (float)n / c->frame_rate;
+    if (c->report_coast_s > c->max_coast_s)
+        c->report_coast_s = c->max_coast_s;
+}
+
 static gentrack_config cfg_hd(void)
 {
     gentrack_config c;
@@ -86,6 +100,29 @@ static gentrack_config cfg_hd(void)
     c.max_detections = 160;
     c.solver_capacity = 64;
     return c;
+}
+
+/* A matched track's box: the detection's (the paper, and a track's first or
+ * second match), or with the velocity filter the prediction moved by
+ * filter_gain_x of the way to the detection, coordinate by coordinate
+ * (centre and size; the filter keeps no size velocity). */
+static void check_matched_box(const gentrack_config *cfg, const gentrack_track *k, const gentrack_track *o,
+                              const gentrack_detection *d)
+{
+    const double dc[4] = {d->x + 0.5 * d->w, d->y + 0.5 * d->h, d->w, d->h};
+    const double kc[4] = {k->x + 0.5 * k->w, k->y + 0.5 * k->h, k->w, k->h};
+    int c;
+    if (cfg->velocity_model == GENTRACK_VELOCITY_REGRESSION || !o || k->hits <= 2) {
+        for (c = 0; c < 4; c++)
+            assert_true(fabs(kc[c] - dc[c]) <= 1e-3 * (fabs(dc[c]) + d->w + d->h));
+    } else {
+        /* the prediction: last frame's box carried one frame by its velocity */
+        const double pc[4] = {o->x + 0.5 * o->w + o->vx, o->y + 0.5 * o->h + o->vy, o->w, o->h};
+        for (c = 0; c < 4; c++) {
+            const double want = pc[c] + cfg->filter_gain_x * (dc[c] - pc[c]);
+            assert_true(fabs(kc[c] - want) <= 1e-3 * (fabs(dc[c]) + d->w + d->h));
+        }
+    }
 }
 
 static void tb_open(tbox *tb, const gentrack_config *cfg)
@@ -295,8 +332,12 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
         assert_true(k->age >= 0.0f && k->age <= (float)cfg->max_age);
         assert_true(k->hits >= 1);
         assert_int_equal(k->reserved_, 0);
-        assert_int_equal(k->reported, k->confirmed && (k->kind != GENTRACK_TRACK_WEAK ||
-                                                        k->penalty < cfg->report_penalty));
+        /* weak tracks: reported while the penalty is below report_penalty or
+         * for report_coast_s at frame_rate (rounded down) */
+        assert_int_equal(k->reported,
+                         k->confirmed && (k->kind != GENTRACK_TRACK_WEAK || k->penalty < cfg->report_penalty ||
+                                          (double)k->unmatched <=
+                                              floor((double)cfg->report_coast_s * cfg->frame_rate + 1e-3)));
         switch (k->kind) {
         case GENTRACK_TRACK_NEW:
             assert_int_equal(born_now[k->id], 1);
@@ -320,7 +361,7 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
         if (k->kind == GENTRACK_TRACK_WEAK) {
             const gentrack_track *o = find_prev(tb, k->id);
             assert_int_equal(k->det_index, -1);
-            assert_true(k->unmatched >= 1 && k->unmatched < cfg->max_coast);
+            assert_true(k->unmatched >= 1 && k->unmatched < coast_frames(cfg));
             /* it coasted from the previous frame, keeping its size */
             assert_non_null(o);
             assert_int_equal(k->unmatched, o->unmatched + 1);
@@ -340,10 +381,7 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
             assert_true(k->penalty == 0.0f && k->age == 0.0f); /* a match resets both */
             assert_true(k->confidence == clamp01(d->confidence));
             assert_int_equal(k->class_id, d->class_id);
-            /* a matched track takes the detection's box */
-            assert_true(fabsf(k->w - d->w) <= 1e-3f * d->w && fabsf(k->h - d->h) <= 1e-3f * d->h);
-            assert_true(fabsf(k->x - d->x) <= 1e-3f * (fabsf(d->x) + d->w) &&
-                        fabsf(k->y - d->y) <= 1e-3f * (fabsf(d->y) + d->h));
+            check_matched_box(cfg, k, find_prev(tb, k->id), d);
             if (k->kind == GENTRACK_TRACK_NEW) {
                 assert_true(clamp01(d->confidence) >= cfg->birth_confidence);
                 assert_null(find_prev(tb, k->id));
@@ -651,7 +689,7 @@ static uint32_t run_gap(uint32_t k, int use_occluder, uint32_t max_coast, float 
     uint32_t id, f, nd, ng, before, hidden = 0;
     tbox tb;
 
-    cfg.max_coast = max_coast;
+    set_coast_frames(&cfg, max_coast);
     scene_init(&sc, 77 + k, &p);
     id = scene_add(&sc, 60.0f, 200.0f, 4.0f, 0.0f, turn, 0, SCENE_FOREVER);
     (void)scene_add(&sc, 580.0f, 400.0f, -1.0f, -0.5f, 0.0f, 0, SCENE_FOREVER);
@@ -705,7 +743,8 @@ static uint32_t run_gap(uint32_t k, int use_occluder, uint32_t max_coast, float 
 static void test_occlusion_same_id(void **state)
 {
     /* the default max_coast, and a short one */
-    const uint32_t coasts[2] = {cfg_small().max_coast, 10};
+    const gentrack_config cfg_default = cfg_small();
+    const uint32_t coasts[2] = {coast_frames(&cfg_default), 10};
     uint32_t c;
     (void)state;
     for (c = 0; c < 2; c++) {
@@ -729,13 +768,15 @@ static void test_occlusion_turning_walker(void **state)
 {
     uint32_t after, before;
     (void)state;
-    before = run_gap(5, 0, cfg_small().max_coast, 0.01f, &after, NULL);
+    const gentrack_config c = cfg_small();
+    before = run_gap(5, 0, coast_frames(&c), 0.01f, &after, NULL);
     assert_int_equal(after, before);
 }
 
 static void test_gone_too_long_new_id(void **state)
 {
-    const uint32_t coasts[2] = {cfg_small().max_coast, 10};
+    const gentrack_config cfg_default = cfg_small();
+    const uint32_t coasts[2] = {coast_frames(&cfg_default), 10};
     uint32_t c;
     (void)state;
     for (c = 0; c < 2; c++) {
@@ -813,7 +854,7 @@ static void test_enter_leave_events(void **state)
         }
         if (ng > 0)
             last_frame = f;
-        if (f > last_frame + cfg.max_coast)
+        if (f > last_frame + coast_frames(&cfg))
             break;
     }
     for (i = 0; i < 3; i++) {
@@ -821,7 +862,7 @@ static void test_enter_leave_events(void **state)
         assert_int_equal(ev.switches_of[ids[i]], 0);
         assert_true(removed_at[i] >= left_at[i]);
         /* removed at the max_coast-th miss at the latest */
-        assert_true(removed_at[i] <= left_at[i] + cfg.max_coast - 1);
+        assert_true(removed_at[i] <= left_at[i] + coast_frames(&cfg) - 1);
     }
     /* one track per target, all born, confirmed and removed (measured: 3) */
     assert_int_equal(tb.lg->born, 3);
@@ -923,6 +964,7 @@ static void test_max_detections(void **state)
     (void)state;
 
     cfg.max_detections = 8;
+    cfg.birth_confidence = 0.6f; /* every kept detection starts a track */
     tb_open(&tb, &cfg);
     for (i = 0; i < 12; i++) {
         /* a 4x3 lattice of well separated boxes */
@@ -1631,10 +1673,17 @@ static void test_dense_crowd(void **state)
     coverage = (double)ev.covered / (double)ev.visible;
     print_message("dense crowd: coverage %.4f, switches %u, association changes %u, born %u\n", coverage,
                   (unsigned)ev.switches, (unsigned)ev.det_switches, (unsigned)tb.lg->born);
-    /* measured at seed 6060: coverage 0.8815, 22 IoU-level switches (boxes
-     * overlap a lot here), 15 association changes, 61 tracks born */
-    assert_true(coverage >= 0.80);
-    assert_true(ev.det_switches <= 30);
+    /* measured at seed 6060 with the 0.2 defaults: coverage 0.960, 25
+     * IoU-level switches (boxes overlap a lot here), 39 association changes,
+     * 65 tracks born. The paper's form (regression velocity, adopted
+     * detection boxes) measured 0.882, 22, 15 and 61: the velocity filter
+     * smooths boxes, so in this random-walk crowd the track holding a
+     * truth's detection changes more often while the reported boxes cover
+     * far more of the truth (TrackEval on gentrack-sim's crowd preset:
+     * 31 identity switches against 106, docs/accuracy.md). */
+    assert_true(coverage >= 0.90);
+    assert_true(ev.switches <= 35);
+    assert_true(ev.det_switches <= 50);
     assert_true(tb.lg->born <= 75);
     tb_close(&tb);
 }
@@ -1663,11 +1712,11 @@ static void test_config_variants(void **state)
         switch (v) {
         case 0: /* confirmed at birth, removed on the first miss */
             cfg.confirm_hits = 1;
-            cfg.max_coast = 1;
+            set_coast_frames(&cfg, 1);
             break;
         case 1: /* long tentative stage, short life, eq.10 age removal */
             cfg.confirm_hits = 3;
-            cfg.max_coast = 5;
+            set_coast_frames(&cfg, 5);
             cfg.max_age = 3;
             break;
         case 2: /* every capacity tight */

@@ -84,7 +84,15 @@ static int fx_setup(void **state)
     f->cfg.history_len = FX_H;
     f->cfg.regression_window = 8;
     f->cfg.max_age = 30;
-    f->cfg.max_coast = 30;
+    f->cfg.max_coast_s = 1.0f; /* 30 frames at the pinned 30 fps */
+    f->cfg.frame_rate = 30.0f;
+    /* the paper's form: velocity regression, eq.8-9 coasting, no size gate,
+     * no coast spread; the extensions have tests of their own */
+    f->cfg.velocity_model = GENTRACK_VELOCITY_REGRESSION;
+    f->cfg.coast_model = GENTRACK_COAST_PAPER;
+    f->cfg.size_gate = 0.0f;
+    f->cfg.coast_spread = 0.0f;
+    f->cfg.report_coast_s = 0.0f;
     f->cfg.confirm_hits = 2;
     f->cfg.eps_x = 0.05f;
     f->cfg.eps_v = 0.02f;
@@ -289,6 +297,7 @@ static void run_update(fixture *f)
     c->ctr = &f->ctr;
     c->remove = f->remove;
     c->desc_len = 0;
+    c->coast_frames = gentrack_coast_frames(&f->cfg);
     gentrack_update_tracks(c);
 }
 
@@ -524,7 +533,7 @@ static void test_sample_bounds_many_seeds(void **state)
                     f->p.prev_x[k][FX_S + s] = -2.0f;
                 }
             }
-            gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 1);
+            gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 1, 1.0f);
             for (s = 0; s < FX_S; s++) {
                 const uint32_t i = FX_S + s;
                 const float base[4] = {X.u, X.v, X.w, X.h};
@@ -565,7 +574,7 @@ static void test_sample_velocity_bounds(void **state)
     for (seed = 0; seed < 300; seed++) {
         gentrack_rng rng;
         gentrack_rng_seed(&rng, 77u * seed + 5u, 1u);
-        gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0);
+        gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 1.0f);
         for (s = 0; s < FX_S; s++) {
             const float base[4] = {X.u, X.v, X.w, X.h};
             for (k = 0; k < 4; k++) {
@@ -603,7 +612,7 @@ static void test_sample_state_bounds(void **state)
     for (seed = 0; seed < 300; seed++) {
         gentrack_rng rng;
         gentrack_rng_seed(&rng, 0xabcdefu + seed, 3u);
-        gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0);
+        gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 1.0f);
         for (s = 0; s < FX_S; s++) {
             const float base[4] = {X.u, X.v, X.w, X.h};
             for (k = 0; k < 4; k++) {
@@ -632,7 +641,7 @@ static void test_sample_zero_exploration(void **state)
     cfg->lambda_x = 0.5f;
     cfg->lambda_v = 0.5f;
     gentrack_rng_seed(&rng, 42u, 0u);
-    gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 2);
+    gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 2, 1.0f);
     /* V^max = 0.25 * (40, 80, 40, 80): clamp(V) = (10, -20, 0.5, 0) */
     for (s = 0; s < FX_S; s++) {
         const uint32_t i = 2 * FX_S + s;
@@ -656,7 +665,7 @@ static void test_sample_min_side(void **state)
     for (seed = 0; seed < 100; seed++) {
         gentrack_rng rng;
         gentrack_rng_seed(&rng, seed, 9u);
-        gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0);
+        gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 1.0f);
         for (s = 0; s < FX_S; s++) {
             assert_true(f->p.x[2][s] >= GENTRACK_MIN_SIDE);
             assert_true(f->p.x[3][s] >= GENTRACK_MIN_SIDE);
@@ -679,17 +688,17 @@ static void test_sample_deterministic(void **state)
     cfg->eps_x = 0.2f;
     cfg->eps_v = 0.1f;
     gentrack_rng_seed(&r1, 2024u, 0u);
-    gentrack_sample_particles(cfg, &r1, &X, V, &f->p, 0);
+    gentrack_sample_particles(cfg, &r1, &X, V, &f->p, 0, 1.0f);
     for (k = 0; k < 4; k++)
         memcpy(first[k], f->p.x[k], sizeof(first[k]));
     gentrack_rng_seed(&r2, 2024u, 0u);
-    gentrack_sample_particles(cfg, &r2, &X, V, &f->p, 0);
+    gentrack_sample_particles(cfg, &r2, &X, V, &f->p, 0, 1.0f);
     for (k = 0; k < 4; k++)
         assert_memory_equal(first[k], f->p.x[k], sizeof(first[k]));
     /* both generators advanced identically */
     assert_int_equal(gentrack_rng_u32(&r1), gentrack_rng_u32(&r2));
     gentrack_rng_seed(&r3, 2025u, 0u);
-    gentrack_sample_particles(cfg, &r3, &X, V, &f->p, 0);
+    gentrack_sample_particles(cfg, &r3, &X, V, &f->p, 0, 1.0f);
     for (k = 0; k < 4; k++)
         differs |= memcmp(first[k], f->p.x[k], sizeof(first[k])) != 0;
     assert_true(differs);
@@ -1127,7 +1136,7 @@ static void test_pso_full_refinement(void **state)
     pso_ctx_motion_only(f, &c);
     gentrack_rng_seed(&rng, 5u, 0u);
     for (t = 0; t < 3; t++)
-        gentrack_sample_particles(&f->cfg, &rng, &f->tr.box[t], &f->tr.vel[4 * t], &f->p, t);
+        gentrack_sample_particles(&f->cfg, &rng, &f->tr.box[t], &f->tr.vel[4 * t], &f->p, t, 1.0f);
     for (t = 0; t < 3; t++) {
         float best = -1.0f;
         gentrack_pso_init(&c, t);
@@ -1716,7 +1725,7 @@ static void test_update_removal_and_compaction(void **state)
     tr->age[1] = 29.9f;
     tr->gbest_fit[1] = 0.0f;
     tr->unmatched[1] = 5; /* l = 6: Delta_t * 30 = 0.265 -> age 30.17 -> 30 */
-    tr->unmatched[4] = cfg->max_coast - 1;
+    tr->unmatched[4] = gentrack_coast_frames(cfg) - 1;
     tr->gbest_fit[4] = 1.0f; /* Delta_t = 0: only the coast limit removes it */
     tr->unmatched[5] = 3;
     /* track 3's history: a second entry so its velocity is known */
@@ -1728,7 +1737,7 @@ static void test_update_removal_and_compaction(void **state)
     add_det(f, box(101, 100, 30, 40), 0.9f);
     match(f, 3, 0);
     match(f, 0, 1);
-    assert_true(cfg->max_age == 30 && cfg->max_coast == 30);
+    assert_true(cfg->max_age == 30 && gentrack_coast_frames(cfg) == 30);
     run_update(f);
 
     assert_int_equal(tr->n, 3);
@@ -1770,7 +1779,7 @@ static void test_update_age_limit(void **state)
     gentrack_config *cfg = &f->cfg;
     double dt;
     cfg->max_age = 10;
-    cfg->max_coast = 100;
+    cfg->max_coast_s = 100.0f / 30.0f;
     cfg->eta = 1.5f;
     dt = weak_delta_ref(cfg, 1, 0.0, 0.0); /* 1 - exp(-1/450) */
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
@@ -1990,7 +1999,7 @@ static void test_update_births_refused(void **state)
     tr->cap = 3;
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
     add_track(f, 2, box(200, 100, 30, 40), 1, GENTRACK_TRACK_WEAK);
-    tr->unmatched[1] = f->cfg.max_coast - 1; /* removed this frame: frees a slot */
+    tr->unmatched[1] = gentrack_coast_frames(&f->cfg) - 1; /* removed this frame: frees a slot */
     add_det(f, box(100, 100, 30, 40), 0.9f);
     for (k = 0; k < 4; k++)
         add_det(f, box(400 + 100 * (float)k, 300, 20, 50), 0.9f);
@@ -2305,6 +2314,220 @@ static void test_dets_reference(void **state)
 
 /* ---- main ----------------------------------------------------------------- */
 
+/* ====================================================================== */
+/* extensions beyond the paper: velocity filter, coasting, size gate,      */
+/* coast spread, time conversions                                           */
+/* ====================================================================== */
+
+/* The alpha-beta filter, by hand: the second match takes the detection and
+ * the displacement per frame; later ones move the prediction by alpha of the
+ * innovation and the centre velocity by beta of it per frame of the gap. */
+static void test_velocity_filter_hand(void **state)
+{
+    fixture *f = *state;
+    gentrack_config *cfg = &f->cfg;
+    const gentrack_box prev = box(100, 200, 40, 80), z = box(110, 196, 44, 76);
+    gentrack_box pred = box(104, 200, 40, 80), out;
+    float v[4] = {4.0f, 0.0f, 1.5f, -2.0f};
+    cfg->filter_gain_x = 0.5f;
+    cfg->filter_gain_v = 0.25f;
+    /* second match, after a gap of one frame: two frames of displacement */
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 1, 1, &out, v);
+    assert_box_eq(out, z);
+    assert_near(v[0], 5.0, 1e-6);  /* (110 - 100) / 2 */
+    assert_near(v[1], -2.0, 1e-6); /* (196 - 200) / 2 */
+    assert_true(v[2] == 0.0f && v[3] == 0.0f);
+    /* a later match: innovation (6, -4, 4, -4) */
+    v[0] = 4.0f;
+    v[1] = 0.0f;
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 7, 0, &out, v);
+    assert_box_eq(out, box(107, 198, 42, 78));
+    assert_near(v[0], 4.0 + 0.25 * 6.0, 1e-6);
+    assert_near(v[1], -1.0, 1e-6);
+    assert_true(v[2] == 0.0f && v[3] == 0.0f);
+    /* the same innovation after three missed frames moves the velocity by a
+     * quarter as much: the error spread over four frames */
+    v[0] = 4.0f;
+    v[1] = 0.0f;
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 7, 3, &out, v);
+    assert_box_eq(out, box(107, 198, 42, 78));
+    assert_near(v[0], 4.0 + 0.25 * 6.0 / 4.0, 1e-6);
+    /* alpha 1, beta 0: the detection, the velocity unchanged */
+    cfg->filter_gain_x = 1.0f;
+    cfg->filter_gain_v = 0.0f;
+    v[0] = 4.0f;
+    v[1] = 0.5f;
+    pred = box(90, 210, 30, 60);
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 3, 0, &out, v);
+    assert_box_eq(out, z);
+    assert_true(v[0] == 4.0f && v[1] == 0.5f);
+}
+
+/* A constant-velocity walker seen with noise: the filter's velocity settles
+ * on the true one and its boxes are closer to the truth than the raw
+ * detections (the reason it is the default). Fixed seed. */
+static void test_velocity_filter_converges(void **state)
+{
+    fixture *f = *state;
+    gentrack_config *cfg = &f->cfg;
+    gentrack_rng rng;
+    gentrack_box b = box(100, 300, 40, 100), prev;
+    float v[4] = {0, 0, 0, 0};
+    double err_raw = 0.0, err_filt = 0.0;
+    uint32_t k;
+    (void)f;
+    gentrack_rng_seed(&rng, 77u, 1u);
+    cfg->filter_gain_x = 0.5f;
+    cfg->filter_gain_v = 0.1f;
+    for (k = 1; k <= 200; k++) {
+        const gentrack_box truth = box(100.0f + 3.0f * (float)k, 300.0f - 1.0f * (float)k, 40, 100);
+        const gentrack_box z = box(truth.u + gentrack_rng_symmetric(&rng, 4.0f),
+                                   truth.v + gentrack_rng_symmetric(&rng, 4.0f), 40, 100);
+        gentrack_box pred = b;
+        pred.u += v[0];
+        pred.v += v[1];
+        prev = b;
+        gentrack_velocity_filter(cfg, &prev, &pred, &z, k, 0, &b, v);
+        if (k > 50) {
+            err_raw += fabs(z.u - truth.u) + fabs(z.v - truth.v);
+            err_filt += fabs(b.u - truth.u) + fabs(b.v - truth.v);
+        }
+    }
+    assert_near(v[0], 3.0, 0.5);
+    assert_near(v[1], -1.0, 0.5);
+    assert_true(err_filt < 0.8 * err_raw);
+}
+
+/* The update with the filter: a strong track gets the filtered box and
+ * velocity; the regression is not run over it. */
+static void test_update_filter_strong(void **state)
+{
+    fixture *f = *state;
+    gentrack_tracks *tr = &f->tr;
+    gentrack_config *cfg = &f->cfg;
+    uint32_t t;
+    cfg->velocity_model = GENTRACK_VELOCITY_FILTER;
+    cfg->filter_gain_x = 0.5f;
+    cfg->filter_gain_v = 0.1f;
+    t = add_track(f, 1, box(100, 100, 30, 60), 1, GENTRACK_TRACK_STRONG);
+    tr->vel[0] = 2.0f;
+    tr->pred[t] = box(102, 100, 30, 60);
+    match(f, t, add_det(f, box(106, 104, 34, 56), 0.9f));
+    run_update(f);
+    assert_box_eq(tr->box[0], box(104, 102, 32, 58));
+    assert_near(tr->vel[0], 2.4, 1e-6);
+    assert_near(tr->vel[1], 0.4, 1e-6);
+    assert_true(tr->vel[2] == 0.0f && tr->vel[3] == 0.0f);
+    assert_int_equal(tr->unmatched[0], 0);
+}
+
+/* coast_model VELOCITY: a weak track moves by its own velocity, keeps its
+ * size and velocity, whatever its neighbours and global best say. */
+static void test_update_coast_velocity(void **state)
+{
+    fixture *f = *state;
+    gentrack_tracks *tr = &f->tr;
+    gentrack_config *cfg = &f->cfg;
+    const uint32_t nei[1] = {1};
+    cfg->coast_model = GENTRACK_COAST_VELOCITY;
+    cfg->velocity_model = GENTRACK_VELOCITY_FILTER;
+    add_track(f, 1, box(100, 100, 30, 60), 1, GENTRACK_TRACK_STRONG);
+    add_track(f, 2, box(300, 100, 30, 60), 1, GENTRACK_TRACK_STRONG);
+    tr->vel[0] = 0.2f; /* below tau_v: the paper would hold it */
+    tr->vel[1] = -0.1f;
+    tr->gbest[0] = box(500, 500, 30, 60);
+    set_neighbours(f, 0, nei, 1);
+    match(f, 1, add_det(f, box(320, 100, 30, 60), 0.9f));
+    run_update(f);
+    assert_int_equal(tr->kind[0], GENTRACK_TRACK_WEAK);
+    assert_near(tr->box[0].u, 100.2, 1e-4);
+    assert_near(tr->box[0].v, 99.9, 1e-4);
+    assert_true(tr->box[0].w == 30.0f && tr->box[0].h == 60.0f);
+    assert_true(tr->vel[0] == 0.2f && tr->vel[1] == -0.1f);
+}
+
+/* The size gate of the valid-pair mask: heights may differ by at most the
+ * ratio, both ways; 0 switches it off. */
+static void test_pair_valid_size_gate(void **state)
+{
+    fixture *f = *state;
+    gentrack_config *cfg = &f->cfg;
+    const gentrack_box det = box(100, 200, 40, 100);
+    gentrack_box t = box(100, 200, 40, 130);
+    cfg->lambda_D = 1.5f;
+    cfg->size_gate = 1.3f;
+    assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 1); /* exactly 1.3 */
+    t.h = 131.0f;
+    assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 0);
+    t.h = 100.0f / 1.3f + 0.01f;
+    assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 1);
+    t.h = 100.0f / 1.3f - 0.5f;
+    assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 0);
+    t.h = 300.0f; /* the width plays no part; the centre is close */
+    t.w = 40.0f;
+    assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 0);
+    cfg->size_gate = 0.0f;
+    assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 1);
+}
+
+/* coast_spread: the state perturbation grows with the spread factor the
+ * tracker passes (1 + coast_spread * seconds coasted). */
+static void test_sample_spread(void **state)
+{
+    fixture *f = *state;
+    gentrack_config *cfg = &f->cfg;
+    const gentrack_box X = box(500.0f, 300.0f, 60.0f, 120.0f);
+    const float V[4] = {0, 0, 0, 0};
+    double widest = 0.0;
+    uint32_t seed, s;
+    cfg->eps_x = 0.1f;
+    cfg->eps_v = 0.0f;
+    for (seed = 0; seed < 100; seed++) {
+        gentrack_rng rng;
+        gentrack_rng_seed(&rng, 0x5eedu + seed, 9u);
+        gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 3.0f);
+        for (s = 0; s < FX_S; s++) {
+            const double r = fabs((double)f->p.x[0][s] - X.u);
+            /* three times the paper's bound, and no more */
+            assert_true(r <= 3.0 * cfg->lambda_x * cfg->eps_x * cfg->umax_x * X.w + 1e-3);
+            widest = fmax(widest, r);
+        }
+    }
+    assert_true(widest > 1.5 * cfg->lambda_x * cfg->eps_x * cfg->umax_x * X.w);
+}
+
+/* Seconds to frames: the coast limit rounds up (at least 1), the report
+ * window down; a product a hair above an integer is that integer. */
+static void test_time_frames(void **state)
+{
+    gentrack_config c;
+    (void)state;
+    gentrack_config_default(&c);
+    c.frame_rate = 30.0f;
+    c.max_coast_s = 1.0f;
+    c.report_coast_s = 0.17f;
+    assert_int_equal(gentrack_coast_frames(&c), 30);
+    assert_int_equal(gentrack_report_frames(&c), 5);
+    c.frame_rate = 14.0f;
+    assert_int_equal(gentrack_coast_frames(&c), 14);
+    assert_int_equal(gentrack_report_frames(&c), 2); /* 2.38 */
+    c.frame_rate = 25.0f;
+    c.max_coast_s = 0.61f;                           /* 15.25 frames */
+    assert_int_equal(gentrack_coast_frames(&c), 16);
+    c.max_coast_s = 0.001f;
+    assert_int_equal(gentrack_coast_frames(&c), 1);
+    c.frame_rate = 29.97f;
+    c.max_coast_s = 10.0f / 29.97f;
+    assert_int_equal(gentrack_coast_frames(&c), 10);
+    c.report_coast_s = 0.0f;
+    assert_int_equal(gentrack_report_frames(&c), 0);
+    c.frame_rate = GENTRACK_FRAME_RATE_MAX;
+    c.max_coast_s = GENTRACK_MAX_COAST_S_LIMIT;
+    c.report_coast_s = GENTRACK_MAX_COAST_S_LIMIT;
+    assert_int_equal(gentrack_coast_frames(&c), 3600000u);
+    assert_int_equal(gentrack_report_frames(&c), 3600000u);
+}
+
 #define FX(t) cmocka_unit_test_setup_teardown(t, fx_setup, fx_teardown)
 
 int main(void)
@@ -2356,6 +2579,13 @@ int main(void)
         FX(test_dets_reject_and_clamp),
         FX(test_dets_cap_selection),
         FX(test_dets_reference),
+        FX(test_velocity_filter_hand),
+        FX(test_velocity_filter_converges),
+        FX(test_update_filter_strong),
+        FX(test_update_coast_velocity),
+        FX(test_pair_valid_size_gate),
+        FX(test_sample_spread),
+        cmocka_unit_test(test_time_frames),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -93,6 +93,7 @@ int main(int argc, char **argv)
         std::vector<std::vector<gentrack_detection>> by_frame;
         std::string name;
         int width, height;
+        double fps = 30.0;
         if (!seqdir.empty()) {
             const gtk::SeqInfo seq = gtk::read_seqinfo((fs::path(seqdir) / "seqinfo.ini").string());
             const gtk::DetFile d =
@@ -101,6 +102,7 @@ int main(int argc, char **argv)
             name = seq.name;
             width = seq.width;
             height = seq.height;
+            fps = seq.frame_rate;
         } else {
             gtk::SimParams p = gtk::preset(preset);
             if (frames > 0)
@@ -111,6 +113,7 @@ int main(int argc, char **argv)
             name = "sim-" + preset;
             width = p.width;
             height = p.height;
+            fps = p.fps;
         }
         if (frames > 0 && (size_t)frames < by_frame.size())
             by_frame.resize((size_t)frames);
@@ -119,6 +122,7 @@ int main(int argc, char **argv)
         gentrack_config_default(&cfg);
         cfg.image_width = (uint32_t)width;
         cfg.image_height = (uint32_t)height;
+        cfg.frame_rate = (float)fps;
         if (!config.empty())
             gtk::apply_config_file(config, cfg);
         if (have_assoc)

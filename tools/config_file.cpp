@@ -36,11 +36,18 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(U32, solver_capacity, "largest tracks-or-detections side of one assignment problem"),
     GTK_FIELD(U32, max_age, "maximum age (d_max, eq.7 and eq.10), frames"),
     GTK_FIELD(U32, confirm_hits, "matches before a track is reported (tentative stage)"),
-    GTK_FIELD(U32, max_coast, "a weak track is removed after this many unmatched frames"),
     GTK_FIELD(U32, assoc_mode, "association: 0 global, 1 clustered, 2 region, 3 auto"),
     GTK_FIELD(U32, region_cols, "region mode (and auto's split): columns of the image split"),
     GTK_FIELD(U32, region_rows, "region mode (and auto's split): rows of the image split"),
     GTK_FIELD(U32, shared_top_n, "shared detections: tracks compared per cluster (0: all valid)"),
+    // time and motion (beyond the paper)
+    GTK_FIELD(F32, frame_rate, "nominal frames per second; the *_s durations are seconds"),
+    GTK_FIELD(F32, max_coast_s, "a weak track is removed after coasting this many seconds"),
+    GTK_FIELD(F32, report_coast_s, "a confirmed weak track is still reported while it has coasted at most this long"),
+    GTK_FIELD(U32, velocity_model, "velocity: 0 alpha-beta filter, 1 the paper's regression"),
+    GTK_FIELD(U32, coast_model, "weak tracks move: 0 by their velocity, 1 by the paper's eq.8-9"),
+    GTK_FIELD(F32, filter_gain_x, "velocity filter alpha: share of the innovation the box takes, (0,1]"),
+    GTK_FIELD(F32, filter_gain_v, "velocity filter beta: share the centre velocity takes, [0,1]"),
     // eq.1: random motion model
     GTK_FIELD(F32, eps_x, "eq.1 epsilon_X: state exploration gain"),
     GTK_FIELD(F32, eps_v, "eq.1 epsilon_V: velocity exploration gain"),
@@ -49,6 +56,7 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, umax_x, "eq.1 U_X^max as a fraction of the previous box size"),
     GTK_FIELD(F32, umax_v, "eq.1 U_V^max as a fraction of the previous box size"),
     GTK_FIELD(F32, vmax, "eq.1 V^max as a fraction of the box size per frame"),
+    GTK_FIELD(F32, coast_spread, "eq.1 U^max grows by this fraction per second a track has coasted"),
     // eq.2-4: PSO fitness
     GTK_FIELD(F32, sigma_h, "eq.2 history fitness weight; sigma_h + sigma_p + sigma_i = 1"),
     GTK_FIELD(F32, sigma_p, "eq.2 exploration (personal best) fitness weight"),
@@ -79,6 +87,7 @@ constexpr ConfigField kFields[] = {
     // eq.11-12: association
     GTK_FIELD(F32, grid_inflate, "eq.11 epsilon: box inflation ratio on the grid, in [0,4]"),
     GTK_FIELD(F32, lambda_D, "eq.12 valid-pair radius as a multiple of the detection diagonal (> 1)"),
+    GTK_FIELD(F32, size_gate, "eq.12 valid pair only if the heights differ by at most this ratio (0: off)"),
     // lifecycle
     GTK_FIELD(F32, birth_confidence, "unmatched detections below this do not start tracks"),
     GTK_FIELD(F32, report_penalty, "weak tracks are reported while penalty < this (0: never)"),
@@ -225,6 +234,17 @@ bool same_ignoring_case(std::string_view a, std::string_view b)
 // Sets one field of cfg; prefix is "path:line: " or "origin: ".
 void set_field(std::string_view key, std::string_view value, gentrack_config &cfg, const std::string &prefix)
 {
+    if (key == "max_coast") {
+        // gentrack 0.1 counted the coast limit in frames; 0.2 counts seconds
+        // (max_coast_s). The old key stays readable for one version: N frames
+        // at the frame rate in effect when the line is read.
+        uint64_t n = 0;
+        const std::string err = parse_unsigned(value, UINT32_MAX, n);
+        if (!err.empty())
+            throw ToolError(prefix + "bad value for max_coast: " + err);
+        cfg.max_coast_s = static_cast<float>(n) / cfg.frame_rate;
+        return;
+    }
     const ConfigField *field = nullptr;
     for (const ConfigField &f : kFields)
         if (key == f.name)

@@ -13,7 +13,8 @@
 // locale. entrance0..entrance3 set entrances[K] and raise n_entrances to at
 // least K + 1; an explicit n_entrances line sets it outright. A repeated key
 // keeps its last value. The keys and their descriptions live in one table,
-// config_fields().
+// config_fields(). The 0.1 key max_coast (frames) is still read, as
+// max_coast_s = max_coast / frame_rate (the rate in effect at that line).
 #ifndef GENTRACK_TOOLS_CONFIG_FILE_HPP
 #define GENTRACK_TOOLS_CONFIG_FILE_HPP
 

@@ -302,6 +302,10 @@ gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t 
     gentrack_config_default(&cfg);
     cfg.image_width = (uint32_t)seq.width;
     cfg.image_height = (uint32_t)seq.height;
+    // durations and speeds are seconds in the library: the sequence's rate
+    // makes them frame counts (clamped to the library's range; a rate out of
+    // it is reported by validation below)
+    cfg.frame_rate = (float)seq.frame_rate;
     cfg.descriptor_len = hog_len;
     if (o.have_seed)
         cfg.seed = o.seed;
@@ -326,6 +330,8 @@ gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t 
     }
     if (st == GENTRACK_ERR_CFG_IMAGE_SIZE)
         fail(seqinfo + ": image size " + image + ": " + gentrack_strerror(st));
+    if (st == GENTRACK_ERR_CFG_FRAME_RATE && (o.config.empty() || cfg.frame_rate == (float)seq.frame_rate))
+        fail(seqinfo + ": frameRate " + std::to_string(seq.frame_rate) + ": " + gentrack_strerror(st));
     fail((o.config.empty() ? std::string("configuration") : o.config) + ": " + gentrack_strerror(st));
 }
 

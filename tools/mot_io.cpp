@@ -259,8 +259,8 @@ SeqInfo read_seqinfo(const std::string &path)
         if (!parse_double(trim(v->value), r) || !std::isfinite(r))
             throw ToolError(where(path, v->line) + "frameRate = " + quote(v->value) + " is not a number");
         if (r < 0.5 || r > 1e6)
-            throw ToolError(where(path, v->line) + "frameRate must be in [1, 1000000], got " + quote(v->value));
-        seq.frame_rate = static_cast<int>(std::lround(r));
+            throw ToolError(where(path, v->line) + "frameRate must be in [0.5, 1000000], got " + quote(v->value));
+        seq.frame_rate = r;
     }
     // Empty optional values keep their defaults.
     if (const IniValue *v = find("imDir"); v && !trim(v->value).empty())

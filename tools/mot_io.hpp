@@ -36,7 +36,7 @@ struct SeqInfo {
     std::string name;           // name; defaults to the folder holding seqinfo.ini
     std::string im_dir = "img1"; // imDir, relative to that folder
     std::string im_ext = ".jpg"; // imExt (a missing leading '.' is added)
-    int frame_rate = 30;        // frameRate (a fractional rate is rounded)
+    double frame_rate = 30.0;   // frameRate, frames per second (fractional rates kept: 29.97)
     int seq_length = 0;         // seqLength, frames (required, > 0)
     int width = 0;              // imWidth, pixels (required, 1..GENTRACK_IMAGE_LIMIT)
     int height = 0;             // imHeight, pixels (required, 1..GENTRACK_IMAGE_LIMIT)
@@ -47,7 +47,7 @@ struct SeqInfo {
 // Throws ToolError for: a missing or unreadable file; a malformed INI line
 // ("path:line: ..."); no [Sequence] section; a missing required key; a value
 // that is not a number, not positive, or (imWidth, imHeight) larger than
-// GENTRACK_IMAGE_LIMIT; a frameRate that is not a number in [1, 1e6]
+// GENTRACK_IMAGE_LIMIT; a frameRate that is not a number in [0.5, 1e6]
 // ("path:line: seqLength = 'abc' is not an integer", naming the key).
 // Integral spellings such as "600.0" are accepted for the integer keys.
 SeqInfo read_seqinfo(const std::string &path);

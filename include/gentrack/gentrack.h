@@ -70,7 +70,7 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_SOLVER_CAPACITY,/* solver_capacity not in [1, GENTRACK_SOLVER_LIMIT] */
     GENTRACK_ERR_CFG_MAX_AGE,       /* max_age not in [1, GENTRACK_MAX_AGE_LIMIT] */
     GENTRACK_ERR_CFG_CONFIRM_HITS,  /* confirm_hits not in [1, max_age] */
-    GENTRACK_ERR_CFG_MAX_COAST,     /* max_coast not in [1, GENTRACK_MAX_AGE_LIMIT] */
+    GENTRACK_ERR_CFG_MAX_COAST,     /* max_coast_s not in (0, GENTRACK_MAX_COAST_S_LIMIT] */
     GENTRACK_ERR_CFG_ASSOC_MODE,    /* assoc_mode unknown, region grid not in [1, 16] x [1, 16], or
                                        shared_top_n > solver_capacity */
     /* configuration: weights and thresholds (each must be finite) */
@@ -85,8 +85,12 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_WEAK_UPDATE,   /* eq.7-9: rho_re/sigma_g/entrance_penalty not in [0,1], eta <= 1, delta_d not in [-1,1], tau_v < 0 */
     GENTRACK_ERR_CFG_GRID_INFLATE,  /* eq.11: grid_inflate not in [0, 4] */
     GENTRACK_ERR_CFG_MASK_RADIUS,   /* eq.12: lambda_D must be > 1 (and finite) */
-    GENTRACK_ERR_CFG_LIFECYCLE,     /* birth_confidence / report_penalty not in [0,1] */
+    GENTRACK_ERR_CFG_LIFECYCLE,     /* birth_confidence / report_penalty not in [0,1], or report_coast_s
+                                       not in [0, max_coast_s] */
     GENTRACK_ERR_CFG_ENTRANCES,     /* n_entrances > GENTRACK_MAX_ENTRANCES or an area is not finite */
+    GENTRACK_ERR_CFG_FRAME_RATE,    /* frame_rate not in [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] */
+    GENTRACK_ERR_CFG_MOTION_MODEL,  /* velocity_model / coast_model unknown, or filter_gain_x not in (0, 1]
+                                       or filter_gain_v not in [0, 1] */
     GENTRACK_STATUS_COUNT_          /* not a status: number of codes */
 } gentrack_status;
 
@@ -108,6 +112,11 @@ GENTRACK_API const char *gentrack_strerror(gentrack_status status);
 #define GENTRACK_IMAGE_LIMIT            16384u
 #define GENTRACK_SOLVER_LIMIT           1024u
 #define GENTRACK_MAX_AGE_LIMIT          100000u
+/* Durations are seconds at the nominal frame_rate; these bound them so that
+ * every frame count derived from them fits 32 bits. */
+#define GENTRACK_MAX_COAST_S_LIMIT      3600.0f
+#define GENTRACK_FRAME_RATE_MIN         0.1f
+#define GENTRACK_FRAME_RATE_MAX         1000.0f
 /* Grid labels are 16-bit: a grid may have at most this many provisional
  * labels, ceil(cols/2) * ceil(rows/2) for 8-connectivity. */
 #define GENTRACK_GRID_LABEL_LIMIT       65535u
@@ -124,6 +133,23 @@ typedef enum gentrack_assoc_mode {
     GENTRACK_ASSOC_REGION = 2,    /* clusters are the region_cols x region_rows image regions */
     GENTRACK_ASSOC_AUTO = 3       /* clustered; an oversized cluster is split by the region grid */
 } gentrack_assoc_mode;
+
+/* How a track's velocity is estimated (the end of the paper's section 2.1). */
+typedef enum gentrack_velocity_model {
+    GENTRACK_VELOCITY_FILTER = 0,     /* a constant-velocity alpha-beta filter on the matched detections:
+                                         the box takes filter_gain_x of the innovation, the centre
+                                         velocity filter_gain_v (a steady-state Kalman filter) */
+    GENTRACK_VELOCITY_REGRESSION = 1  /* the paper: least-squares slope over the newest
+                                         regression_window states; a strong track adopts its detection */
+} gentrack_velocity_model;
+
+/* How a weak (unmatched) track moves. */
+typedef enum gentrack_coast_model {
+    GENTRACK_COAST_VELOCITY = 0,      /* its own velocity, size kept (constant-velocity coasting) */
+    GENTRACK_COAST_PAPER = 1          /* eq.8-9: the median displacement of its strong neighbours, or a
+                                         blend of the velocity prediction and the PSO global best,
+                                         gated by tau_v */
+} gentrack_coast_model;
 
 /* An axis-aligned image rectangle in pixels (top-left x, y, width, height). */
 typedef struct gentrack_rect {
@@ -147,12 +173,21 @@ typedef struct gentrack_config {
     uint32_t solver_capacity;   /* largest tracks-or-detections side of one assignment problem */
     uint32_t max_age;           /* maximum age (d_max, eq.7 and eq.10), frames */
     uint32_t confirm_hits;      /* matches before a track is reported (tentative stage) */
-    uint32_t max_coast;         /* a weak track is removed after this many unmatched frames,
-                                   whatever eq.7 says (bounds its life when f_g is near 1) */
     uint32_t assoc_mode;        /* gentrack_assoc_mode (section 2.2) */
     uint32_t region_cols;       /* region mode (and auto's split): image split into cols x rows */
     uint32_t region_rows;
     uint32_t shared_top_n;      /* shared detections: tracks compared per cluster (0: all valid) */
+
+    /* time and motion (beyond the paper; velocity_model = REGRESSION and coast_model = PAPER give
+     * the paper's form, see docs/parameters.md) */
+    float frame_rate;           /* nominal frames per second; durations below are seconds */
+    float max_coast_s;          /* a weak track is removed after coasting this long, whatever eq.7 says */
+    float report_coast_s;       /* a confirmed weak track is still reported while it has coasted at most
+                                   this long (0: weak tracks are reported only by report_penalty) */
+    uint32_t velocity_model;    /* gentrack_velocity_model */
+    uint32_t coast_model;       /* gentrack_coast_model */
+    float filter_gain_x;        /* velocity filter alpha: share of the innovation the box takes, (0, 1] */
+    float filter_gain_v;        /* velocity filter beta: share the centre velocity takes, [0, 1] */
 
     /* eq.1: random motion model */
     float eps_x;                /* epsilon_X: state exploration gain */
@@ -162,6 +197,8 @@ typedef struct gentrack_config {
     float umax_x;               /* U_X^max as a fraction of the previous box size */
     float umax_v;               /* U_V^max as a fraction of the previous box size */
     float vmax;                 /* V^max as a fraction of the box size per frame */
+    float coast_spread;         /* U_X^max and U_V^max grow by this fraction per second a track has
+                                   coasted (its position grows uncertain; 0: the paper's fixed bounds) */
 
     /* eq.2-4: PSO fitness */
     float sigma_h;              /* history fitness weight */
@@ -196,6 +233,8 @@ typedef struct gentrack_config {
     /* eq.11-12: association */
     float grid_inflate;         /* epsilon: box inflation ratio on the grid */
     float lambda_D;             /* valid-pair radius as a multiple of the detection diagonal (> 1) */
+    float size_gate;            /* a pair is valid only when the larger of the predicted and the detected
+                                   height is at most size_gate times the smaller (0: no size test) */
 
     /* lifecycle */
     float birth_confidence;     /* unmatched detections below this do not start tracks */

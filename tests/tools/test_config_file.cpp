@@ -111,7 +111,7 @@ void test_table(void **state)
 {
     (void)state;
     const auto &fields = gtk::config_fields();
-    assert_int_equal(fields.size(), 18 + 35 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
+    assert_int_equal(fields.size(), 19 + 42 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
     std::set<std::string> names;
     std::vector<int> covered(sizeof(gentrack_config), 0);
     for (const gtk::ConfigField &f : fields) {
@@ -216,7 +216,15 @@ gentrack_config unusual()
     c.solver_capacity = 99;
     c.max_age = 41;
     c.confirm_hits = 3;
-    c.max_coast = 13;
+    c.frame_rate = 14.985f;
+    c.max_coast_s = 13.0f / 7.0f;
+    c.report_coast_s = 0.1f / 7.0f;
+    c.velocity_model = GENTRACK_VELOCITY_REGRESSION;
+    c.coast_model = GENTRACK_COAST_PAPER;
+    c.filter_gain_x = std::nextafter(1.0f, 0.0f);
+    c.filter_gain_v = 1e-39f; // subnormal
+    c.coast_spread = 999.5f;
+    c.size_gate = 1.0000001f;
     c.eps_x = 0.1f / 3.0f;
     c.eps_v = 1e-40f; // subnormal
     c.lambda_x = 1.0f / 3.0f;
@@ -277,6 +285,21 @@ void test_round_trip(void **state)
         // and the printed form is stable
         EXPECT_STR(gtk::format_config(back), text);
     }
+}
+
+// The 0.1 key max_coast (frames) is still read: frames at the frame rate in
+// effect when its line is read.
+void test_legacy_max_coast(void **state)
+{
+    (void)state;
+    gentrack_config c = defaults();
+    gtk::apply_config_file(write_file("frame_rate = 15\nmax_coast = 30\n"), c);
+    assert_true(c.max_coast_s == 2.0f);
+    c = defaults();
+    gtk::apply_config_file(write_file("max_coast = 15\n"), c); // default 30 fps
+    assert_true(c.max_coast_s == 0.5f);
+    EXPECT_CONTAINS(error_of([&] { gtk::apply_config_file(write_file("max_coast = -3\n"), c); }),
+                    "bad value for max_coast");
 }
 
 void test_format(void **state)
@@ -499,6 +522,7 @@ int main(void)
         cmocka_unit_test(test_table),
         cmocka_unit_test(test_every_key_sets_its_field),
         cmocka_unit_test(test_round_trip),
+        cmocka_unit_test(test_legacy_max_coast),
         cmocka_unit_test(test_format),
         cmocka_unit_test(test_file_syntax),
         cmocka_unit_test(test_entrances),

@@ -113,7 +113,7 @@ void test_seqinfo_good(void **state)
     EXPECT_STR(s.name, "MOT17-02-FRCNN");
     EXPECT_STR(s.im_dir, "images");
     EXPECT_STR(s.im_ext, ".png");
-    assert_int_equal(s.frame_rate, 25);
+    assert_true(s.frame_rate == 25.0);
     assert_int_equal(s.seq_length, 600);
     assert_int_equal(s.width, 1920);
     assert_int_equal(s.height, 1080);
@@ -137,7 +137,7 @@ void test_seqinfo_defaults(void **state)
     EXPECT_STR(s.name, "MOT17-09"); // the folder
     EXPECT_STR(s.im_dir, "img1");
     EXPECT_STR(s.im_ext, ".jpeg"); // the '.' is added
-    assert_int_equal(s.frame_rate, 30);
+    assert_true(s.frame_rate == 30.0);
     assert_int_equal(s.seq_length, 525);
     assert_int_equal(s.width, 640);
     assert_int_equal(s.height, 480);
@@ -253,8 +253,8 @@ void test_det_good(void **state)
     // a seqinfo.ini that claims 2e9 frames costs nothing for a short det.txt
     assert_int_equal(gtk::by_frame(d, 2000000000).size(), 4);
     assert_int_equal(gtk::by_frame(d, 0).size(), 4); // up to the last frame with detections
-    const auto prefix = gtk::by_frame(d, 2);        // a prefix drops the rest
-    assert_int_equal(prefix.size(), 2);
+    const auto prefix = gtk::by_frame(d, 2);        // a prefix drops the rest (frame 2 is empty)
+    assert_int_equal(prefix.size(), 1);
     assert_int_equal(prefix[0].size(), 2);
 }
 
