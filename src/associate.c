@@ -5,6 +5,7 @@
 
 #include "assign.h"
 #include "cost.h"
+#include "update.h"
 
 static uint32_t uf_find(uint32_t *uf, uint32_t x)
 {
@@ -27,11 +28,32 @@ static void uf_union(uint32_t *uf, uint32_t a, uint32_t b)
         uf[a] = b;
 }
 
+/* A track coasting past max_coast_s (kept for re-identification) takes no
+ * part in the association. */
+static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
+                        const gentrack_box *det)
+{
+    return tr->unmatched[t] < coast_frames && gentrack_pair_valid(cfg, &tr->pred[t], det);
+}
+
+/* eq.5, plus the appearance term when the track has a reference descriptor
+ * and the detection a descriptor this frame. */
+static float match_cost(const gentrack_config *cfg, const gentrack_particles *p, const gentrack_tracks *tr,
+                        const gentrack_dets *d, uint32_t t, uint32_t k)
+{
+    const uint32_t A = cfg->descriptor_len;
+    float c = gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]);
+    if (A > 0 && cfg->appearance_weight > 0.0f && tr->has_ref[t] && d->has_desc[k])
+        c += gentrack_appearance_cost(cfg, &tr->ref_desc[(size_t)t * A], &d->desc[(size_t)k * A], A);
+    return c;
+}
+
 static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
                             gentrack_dets *d, gentrack_assoc_scratch *sc, uint32_t first,
                             gentrack_counters *ctr)
 {
     const uint32_t T = tr->n;
+    const uint32_t coast_frames = gentrack_coast_frames(cfg);
     uint32_t nr = 0, nc = 0, a, i, j;
     gentrack_assign_result res;
 
@@ -60,8 +82,8 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
         float *row = &sc->cost[(size_t)i * nc];
         for (j = 0; j < nc; j++) {
             const uint32_t k = sc->cols[j];
-            if (gentrack_pair_valid(cfg, &tr->pred[t], &d->box[k])) {
-                row[j] = gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]);
+            if (pair_allowed(cfg, tr, coast_frames, t, &d->box[k])) {
+                row[j] = match_cost(cfg, p, tr, d, t, k);
                 ctr->cost_evaluations++;
             } else {
                 row[j] = INFINITY;
@@ -85,6 +107,7 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
                                gentrack_assoc_scratch *sc, gentrack_counters *ctr)
 {
     const uint32_t T = tr->n, D = d->n, N = T + D;
+    const uint32_t coast_frames = gentrack_coast_frames(cfg);
     uint32_t i, j;
 
     for (i = 0; i < T; i++)
@@ -101,7 +124,7 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
     /* eq.12 mask: one cheap centre-distance test per pair */
     for (i = 0; i < T; i++)
         for (j = 0; j < D; j++)
-            if (gentrack_pair_valid(cfg, &tr->pred[i], &d->box[j]))
+            if (pair_allowed(cfg, tr, coast_frames, i, &d->box[j]))
                 uf_union(sc->uf, i, T + j);
     ctr->mask_tests += T * D;
     /* chain members of each component, in index order, from its root */
@@ -122,6 +145,7 @@ static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr,
                           const gentrack_dets *d, const gentrack_clusters *cl, gentrack_assoc_scratch *sc,
                           gentrack_counters *ctr)
 {
+    const uint32_t coast_frames = gentrack_coast_frames(cfg);
     uint32_t c, a, b, n = 0;
     for (c = 0; c < cl->n; c++) {
         const uint32_t *rows = &cl->trk_idx[cl->trk_off[c]], *cols = &cl->det_idx[cl->det_off[c]];
@@ -132,11 +156,11 @@ static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr,
             const uint32_t t = rows[a];
             for (b = 0; b < nc; b++) {
                 const uint32_t k = cols[b];
-                if (!gentrack_pair_valid(cfg, &tr->pred[t], &d->box[k]))
+                if (!pair_allowed(cfg, tr, coast_frames, t, &d->box[k]))
                     continue;
                 sc->pairs[n].row = (uint16_t)a;
                 sc->pairs[n].col = (uint16_t)b;
-                sc->pairs[n].cost = gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]);
+                sc->pairs[n].cost = match_cost(cfg, p, tr, d, t, k);
                 n++;
             }
         }
@@ -295,5 +319,56 @@ void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *t
                 tr->det[t] = (int32_t)k;
                 d->track[k] = (int32_t)t;
             }
+    }
+}
+
+/* The leftover track with the highest IoU between its prediction and
+ * detection k, among those whose pair the mask allows and whose eq.5 cost is
+ * within the ceiling; -1 when none reaches min_iou. */
+static int32_t best_leftover_track(const gentrack_config *cfg, const gentrack_tracks *tr, const gentrack_particles *p,
+                                   const gentrack_dets *d, uint32_t coast_frames, uint32_t k, float min_iou)
+{
+    int32_t best = -1;
+    float bi = min_iou;
+    uint32_t t;
+    for (t = 0; t < tr->n; t++) {
+        float iou;
+        if (tr->det[t] >= 0 || !pair_allowed(cfg, tr, coast_frames, t, &d->box[k]))
+            continue;
+        iou = gentrack_box_iou(&tr->pred[t], &d->box[k]);
+        if (iou >= bi && gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]) <= cfg->cost_ceiling) {
+            if (iou > bi || best < 0)
+                best = (int32_t)t;
+            bi = iou;
+        }
+    }
+    return best;
+}
+
+void gentrack_associate_leftovers(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
+                                  gentrack_dets *d, gentrack_counters *ctr)
+{
+    const uint32_t coast_frames = gentrack_coast_frames(cfg);
+    const float min_iou = 0.5f;
+    uint32_t k;
+    for (k = 0; k < d->n; k++) {
+        int32_t t;
+        uint32_t j;
+        int mutual = 1;
+        if (d->track[k] >= 0)
+            continue;
+        t = best_leftover_track(cfg, tr, p, d, coast_frames, k, min_iou);
+        if (t < 0)
+            continue;
+        /* the detection must be the track's best leftover as well */
+        for (j = 0; j < d->n && mutual; j++)
+            if (j != k && d->track[j] < 0 && pair_allowed(cfg, tr, coast_frames, (uint32_t)t, &d->box[j]) &&
+                gentrack_box_iou(&tr->pred[t], &d->box[j]) > gentrack_box_iou(&tr->pred[t], &d->box[k]))
+                mutual = 0;
+        if (!mutual)
+            continue;
+        tr->det[t] = (int32_t)k;
+        d->track[k] = t;
+        ctr->rematched++;
     }
 }

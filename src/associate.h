@@ -55,4 +55,15 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
                                const gentrack_particles *p, gentrack_dets *d,
                                gentrack_assoc_scratch *sc, gentrack_counters *ctr);
 
+/*
+ * After an association that used appearance: a track and a detection both
+ * left unmatched, whose predicted box and detection overlap by IoU >= 0.5
+ * (each the other's best such partner) and whose eq.5 cost is within the
+ * ceiling, are matched. Appearance decides between candidates; it does not
+ * keep a track from the only detection it clearly sits on (a bad descriptor
+ * would otherwise leave the track coasting and start a duplicate).
+ */
+void gentrack_associate_leftovers(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
+                                  gentrack_dets *d, gentrack_counters *ctr);
+
 #endif

@@ -84,6 +84,13 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->birth_confidence = 0.8f;
     cfg->report_penalty = 0.0f;
 
+    cfg->appearance_weight = 0.2f;
+    cfg->appearance_distance = 0.3f;
+    cfg->appearance_rate = 0.05f;
+    cfg->reid_s = 3.0f;
+    cfg->reid_similarity = 0.85f;
+    cfg->reid_radius = 3.0f;
+
     cfg->n_entrances = 0;
     cfg->seed = 0x9e3779b97f4a7c15ull;
 }
@@ -194,6 +201,11 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
     if (!in_unit(cfg->birth_confidence) || !in_unit(cfg->report_penalty) ||
         !in_range_f(cfg->report_coast_s, 0.0f, cfg->max_coast_s))
         return GENTRACK_ERR_CFG_LIFECYCLE;
+    if (!in_range_f(cfg->appearance_weight, 0.0f, 1.0f) || !in_range_f(cfg->appearance_distance, 0.0f, 2.0f) ||
+        cfg->appearance_distance == 0.0f || !in_range_f(cfg->appearance_rate, 0.0f, 1.0f) ||
+        cfg->appearance_rate == 0.0f || !in_range_f(cfg->reid_s, 0.0f, GENTRACK_MAX_COAST_S_LIMIT) ||
+        !in_unit(cfg->reid_similarity) || !in_range_f(cfg->reid_radius, 0.0f, 100.0f) || cfg->reid_radius == 0.0f)
+        return GENTRACK_ERR_CFG_APPEARANCE;
     if (cfg->n_entrances > GENTRACK_MAX_ENTRANCES)
         return GENTRACK_ERR_CFG_ENTRANCES;
     for (i = 0; i < cfg->n_entrances; i++) {

@@ -3,6 +3,13 @@
 #include <math.h>
 
 #include "geometry.h"
+#include "pso.h"
+
+float gentrack_appearance_cost(const gentrack_config *cfg, const float *ref, const float *desc, uint32_t A)
+{
+    const float d = (1.0f - gentrack_cosine(ref, desc, A)) / cfg->appearance_distance;
+    return cfg->appearance_weight * (d < 1.0f ? d : 1.0f);
+}
 
 int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det)
 {

@@ -21,4 +21,11 @@ float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *parti
 float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
                          const gentrack_box *det, float conf, float penalty);
 
+/*
+ * Appearance term of the matching cost (beyond the paper):
+ * appearance_weight * min(1, (1 - cos(ref, desc)) / appearance_distance),
+ * cos the clamped cosine similarity of the two A-float descriptors.
+ */
+float gentrack_appearance_cost(const gentrack_config *cfg, const float *ref, const float *desc, uint32_t A);
+
 #endif

@@ -69,6 +69,18 @@ static void sort_u32(uint32_t *a, uint32_t n)
     }
 }
 
+void gentrack_dets_set_descriptors(gentrack_dets *d, const float *descriptors, uint32_t A)
+{
+    uint32_t i, a;
+    for (i = 0; i < d->n; i++) {
+        const float *in = &descriptors[(size_t)d->src[i] * A];
+        float *out = &d->desc[(size_t)i * A];
+        for (a = 0; a < A; a++)
+            out[a] = in[a] >= 0.0f && in[a] <= 3.0e38f ? in[a] : 0.0f; /* NaN, inf, negative -> 0 */
+        d->has_desc[i] = 1;
+    }
+}
+
 void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, uint32_t *heap,
                           uint32_t *rejected, uint32_t *dropped)
 {

@@ -16,4 +16,9 @@
 void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, uint32_t *heap,
                           uint32_t *rejected, uint32_t *dropped);
 
+/* The caller's descriptors of the kept detections: A floats per input
+ * detection (descriptors[src * A]); negative and non-finite values become 0.
+ * Sets has_desc. */
+void gentrack_dets_set_descriptors(gentrack_dets *d, const float *descriptors, uint32_t A);
+
 #endif

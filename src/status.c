@@ -69,6 +69,9 @@ const char *gentrack_strerror(gentrack_status status)
         return "config: frame_rate must be in [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] frames per second";
     case GENTRACK_ERR_CFG_MOTION_MODEL:
         return "config: velocity_model and coast_model must be known, filter_gain_x in (0, 1], filter_gain_v in [0, 1]";
+    case GENTRACK_ERR_CFG_APPEARANCE:
+        return "config: appearance_weight in [0, 1], appearance_distance in (0, 2], appearance_rate in (0, 1], "
+               "reid_s in [0, 3600], reid_similarity in [0, 1], reid_radius in (0, 100]";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";

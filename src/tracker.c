@@ -357,12 +357,14 @@ static void predict(gentrack_tracker *trk)
     }
 }
 
-/* Stages 1-2: sampling (eq.1) and PSO (eq.2-4) for every live track. */
-static void refine_particles(gentrack_tracker *trk, int appearance, gentrack_counters *ctr)
+/* Stages 1-2: sampling (eq.1) and PSO (eq.2-4) for every live track.
+ * Returns 0 when appearance was asked for and the callback failed. */
+static int refine_particles(gentrack_tracker *trk, int appearance, gentrack_counters *ctr)
 {
     const gentrack_config *cfg = &trk->cfg;
     gentrack_tracks *tr = &trk->tracks;
     gentrack_pso_ctx c;
+    const int asked = appearance;
     uint32_t t, it;
 
     c.cfg = cfg;
@@ -399,6 +401,7 @@ static void refine_particles(gentrack_tracker *trk, int appearance, gentrack_cou
         for (t = 0; t < tr->n; t++)
             gentrack_pso_evaluate(&c, t);
     }
+    return !asked || appearance;
 }
 
 static int describe_detections(gentrack_tracker *trk, gentrack_counters *ctr)
@@ -451,14 +454,53 @@ static void write_result(gentrack_tracker *trk, uint32_t frame, uint32_t n_event
     out->events = trk->out_events;
 }
 
+/* Descriptors of this frame's detections, from the caller or the callback.
+ * Returns 1 when they have descriptors; *failed is set when the callback
+ * failed (the rest of the frame is then motion-only for the callback). */
+static int detection_descriptors(gentrack_tracker *trk, const float *descriptors, gentrack_counters *ctr,
+                                 int *failed)
+{
+    const gentrack_config *cfg = &trk->cfg;
+    const int wanted = cfg->lambda_s > 0.0f || cfg->appearance_weight > 0.0f || cfg->reid_s > 0.0f;
+    *failed = 0;
+    if (cfg->descriptor_len == 0 || trk->dets.n == 0)
+        return 0;
+    if (descriptors) {
+        gentrack_dets_set_descriptors(&trk->dets, descriptors, cfg->descriptor_len);
+        return 1;
+    }
+    if (!trk->describe || !wanted)
+        return 0;
+    if (describe_detections(trk, ctr))
+        return 1;
+    *failed = 1;
+    return 0;
+}
+
+/* A callback failure later in the frame: the association uses no appearance
+ * the callback gave. */
+static void forget_described(gentrack_dets *d)
+{
+    uint32_t k;
+    for (k = 0; k < d->n; k++)
+        d->has_desc[k] = 0;
+}
+
 gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets, uint32_t n_dets,
                               uint32_t frame, gentrack_result *out)
+{
+    return gentrack_step_with_descriptors(trk, dets, n_dets, NULL, frame, out);
+}
+
+gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gentrack_detection *dets,
+                                               uint32_t n_dets, const float *descriptors, uint32_t frame,
+                                               gentrack_result *out)
 {
     const gentrack_config *cfg;
     gentrack_counters ctr;
     gentrack_update_ctx uc;
     uint32_t n_clusters = 0;
-    int appearance;
+    int det_app, pso_app, failed;
 
     if (out)
         memset(out, 0, sizeof(*out));
@@ -474,20 +516,25 @@ gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *d
 #endif
     if (trk->frames > 0 && frame <= trk->last_frame)
         return GENTRACK_ERR_BAD_ARGUMENT;
+    if (descriptors && trk->cfg.descriptor_len == 0)
+        return GENTRACK_ERR_BAD_ARGUMENT;
     cfg = &trk->cfg;
     memset(&ctr, 0, sizeof(ctr));
     ctr.detections_in = n_dets;
 
     gentrack_dets_ingest(&trk->dets, dets, n_dets, trk->det_heap, &ctr.detections_rejected,
                          &ctr.detections_dropped);
-    appearance = trk->describe != NULL && cfg->descriptor_len > 0 && cfg->lambda_s > 0.0f;
-    if (appearance && trk->dets.n > 0)
-        appearance = describe_detections(trk, &ctr);
+    det_app = detection_descriptors(trk, descriptors, &ctr, &failed);
+    /* eq.3's f_s needs the callback for the particles */
+    pso_app = trk->describe != NULL && cfg->descriptor_len > 0 && cfg->lambda_s > 0.0f && !failed;
 
     predict(trk);
     gentrack_find_neighbours(cfg, &trk->tracks);
-    if (trk->tracks.n > 0)
-        refine_particles(trk, appearance, &ctr);
+    if (trk->tracks.n > 0 && !refine_particles(trk, pso_app, &ctr) && pso_app && !descriptors) {
+        /* the particle callback failed: the rest of the frame is motion-only */
+        forget_described(&trk->dets);
+        det_app = 0;
+    }
 
     if (cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL) {
         gentrack_associate_global(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->assoc, &ctr);
@@ -498,6 +545,8 @@ gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *d
                                      &trk->assoc, &ctr);
         n_clusters = trk->clusters.n;
     }
+    if (det_app && cfg->appearance_weight > 0.0f)
+        gentrack_associate_leftovers(cfg, &trk->tracks, &trk->particles, &trk->dets, &ctr);
 
     uc.cfg = cfg;
     uc.tr = &trk->tracks;
@@ -508,8 +557,9 @@ gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *d
     uc.next_id = &trk->next_id;
     uc.ctr = &ctr;
     uc.remove = trk->remove;
-    uc.desc_len = appearance ? cfg->descriptor_len : 0;
+    uc.desc_len = det_app ? cfg->descriptor_len : 0;
     uc.coast_frames = gentrack_coast_frames(cfg);
+    uc.reid_frames = gentrack_reid_frames(cfg);
     gentrack_update_tracks(&uc);
 
     trk->frames++;

@@ -3,11 +3,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "pso.h"
 #include "sample.h"
 #include "velocity.h"
-
-/* Weight of the newest matched descriptor in the cached reference. */
-#define REF_DESC_RATE 0.3f
 
 static void emit(gentrack_update_ctx *c, uint32_t id, gentrack_event_kind kind)
 {
@@ -63,10 +61,20 @@ uint32_t gentrack_coast_frames(const gentrack_config *cfg)
     return f < 1.0f ? 1u : (uint32_t)f; /* validated: at most 3.6e6 */
 }
 
+static uint32_t frames_down(float seconds, float rate)
+{
+    const float f = floorf(seconds * rate + FRAME_SLACK);
+    return f < 0.0f ? 0u : (uint32_t)f; /* validated: at most 3.6e6 */
+}
+
 uint32_t gentrack_report_frames(const gentrack_config *cfg)
 {
-    const float f = floorf(cfg->report_coast_s * cfg->frame_rate + FRAME_SLACK);
-    return f < 0.0f ? 0u : (uint32_t)f;
+    return frames_down(cfg->report_coast_s, cfg->frame_rate);
+}
+
+uint32_t gentrack_reid_frames(const gentrack_config *cfg)
+{
+    return frames_down(cfg->reid_s, cfg->frame_rate);
 }
 
 float gentrack_median(float *x, uint32_t n)
@@ -93,7 +101,7 @@ static void adopt_descriptor(gentrack_update_ctx *c, uint32_t t, uint32_t k, int
         memcpy(ref, dd, (size_t)A * sizeof(float));
     } else {
         for (a = 0; a < A; a++)
-            ref[a] += REF_DESC_RATE * (dd[a] - ref[a]);
+            ref[a] += c->cfg->appearance_rate * (dd[a] - ref[a]);
     }
     c->tr->has_ref[t] = 1;
 }
@@ -205,8 +213,76 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
     move_weak(c, t);
     /* eq.10, and the coast limit that bounds a weak track's life whatever
      * its fitness */
-    if (tr->age[t] >= dmax || tr->unmatched[t] >= c->coast_frames)
+    if (tr->unmatched[t] >= c->coast_frames && tr->has_ref[t] && c->reid_frames > 0) {
+        /* kept for re-identification: reid_s decides, not eq.10 (its age
+         * says nothing about a track the association no longer sees) */
+        if (tr->unmatched[t] >= c->coast_frames + c->reid_frames)
+            c->remove[t] = 1;
+    } else if (tr->age[t] >= dmax || tr->unmatched[t] >= c->coast_frames) {
         c->remove[t] = 1;
+    }
+}
+
+/* The best re-identification of the lost tracks among this frame's
+ * unmatched birth candidates: cosine similarity at least reid_similarity,
+ * heights within size_gate, centre within reid_radius detection diagonals x
+ * (1 + seconds lost). *bt, *bk get the pair; 0 when there is none. */
+static int best_reid(const gentrack_update_ctx *c, uint32_t *bt, uint32_t *bk)
+{
+    const gentrack_config *cfg = c->cfg;
+    const gentrack_tracks *tr = c->tr;
+    const gentrack_dets *d = c->d;
+    const uint32_t A = cfg->descriptor_len;
+    float best = -1.0f;
+    uint32_t t, k;
+    for (t = 0; t < tr->n; t++) {
+        const float lost_s = (float)tr->unmatched[t] / cfg->frame_rate;
+        if (tr->det[t] >= 0 || tr->unmatched[t] < c->coast_frames || !tr->has_ref[t])
+            continue;
+        for (k = 0; k < d->n; k++) {
+            const gentrack_box *b = &d->box[k];
+            const float g = cfg->size_gate;
+            float s;
+            if (d->track[k] >= 0 || d->conf[k] < cfg->birth_confidence || !d->has_desc[k])
+                continue;
+            if (g > 0.0f && (b->h > g * tr->box[t].h || tr->box[t].h > g * b->h))
+                continue;
+            if (!(gentrack_box_center_dist(&tr->box[t], b) <= cfg->reid_radius * gentrack_box_diag(b) * (1.0f + lost_s)))
+                continue;
+            s = gentrack_cosine(&tr->ref_desc[(size_t)t * A], &d->desc[(size_t)k * A], A);
+            if (s >= cfg->reid_similarity && s > best) {
+                best = s;
+                *bt = t;
+                *bk = k;
+            }
+        }
+    }
+    return best >= 0.0f;
+}
+
+/*
+ * Re-identification (beyond the paper): a track that coasted past
+ * max_coast_s waits reid_s more, out of the association, and is matched
+ * again to a birth candidate that looks like it, greedily by similarity. Its
+ * motion restarts from that detection (after seconds unseen the prediction
+ * says nothing).
+ */
+static void reidentify(gentrack_update_ctx *c)
+{
+    gentrack_tracks *tr = c->tr;
+    uint32_t t, k;
+    if (c->reid_frames == 0 || c->desc_len == 0)
+        return;
+    while (best_reid(c, &t, &k)) {
+        tr->det[t] = (int32_t)k;
+        c->d->track[k] = (int32_t)t;
+        tr->box[t] = c->d->box[k];
+        tr->prev[t] = c->d->box[k];
+        tr->pred[t] = c->d->box[k];
+        memset(&tr->vel[4 * t], 0, 4 * sizeof(float));
+        tr->unmatched[t] = 0;
+        c->ctr->reidentified++;
+    }
 }
 
 static void birth(gentrack_update_ctx *c, uint32_t k)
@@ -303,6 +379,7 @@ void gentrack_update_tracks(gentrack_update_ctx *c)
         tr->prev[t] = tr->box[t];
         c->remove[t] = 0;
     }
+    reidentify(c);
     /* strong tracks first: weak ones read their neighbours' new states */
     for (t = 0; t < n_old; t++)
         if (tr->det[t] >= 0)

@@ -18,6 +18,7 @@ typedef struct gentrack_update_ctx {
     uint8_t *remove;        /* scratch flag per track */
     uint32_t desc_len;      /* A when appearance ran this frame, else 0 */
     uint32_t coast_frames;  /* gentrack_coast_frames(cfg) */
+    uint32_t reid_frames;   /* reid_s at frame_rate: frames a lost track waits for re-identification */
 } gentrack_update_ctx;
 
 /* Recovery trust zeta of eq.7: sign(rho_re - f_g + Delta_e) with strong
@@ -37,6 +38,10 @@ uint32_t gentrack_coast_frames(const gentrack_config *cfg);
 /* A confirmed weak track is reported while it has coasted at most this many
  * frames: report_coast_s at frame_rate, rounded down (0: never by time). */
 uint32_t gentrack_report_frames(const gentrack_config *cfg);
+
+/* Frames a track lost past max_coast_s waits for re-identification: reid_s
+ * at frame_rate, rounded down. */
+uint32_t gentrack_reid_frames(const gentrack_config *cfg);
 
 /* Median of n floats (sorted in place; n >= 1). */
 float gentrack_median(float *x, uint32_t n);

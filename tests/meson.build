@@ -16,6 +16,7 @@ unit_tests = {
   'stages' : files('test_stages.c'),
   'scenarios' : files('test_scenarios.c', 'scene.c'),
   'association' : files('test_association.c', 'scene.c'),
+  'appearance' : files('test_appearance.c'),
 }
 
 test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]

@@ -151,6 +151,7 @@ static void put_track(gentrack_tracker *st, uint32_t t, gentrack_box box, gentra
     tr->prev[t] = box;
     tr->pred[t] = pred;
     tr->pen[t] = pen;
+    tr->unmatched[t] = 0; /* a track coasting past max_coast_s takes no part */
     tr->det[t] = -1;
     tr->cluster[t] = 0;
     for (s = 0; s < S; s++) {
@@ -174,6 +175,7 @@ static void put_track_exact(gentrack_tracker *st, uint32_t t, gentrack_box b, fl
     tr->prev[t] = b;
     tr->pred[t] = b;
     tr->pen[t] = pen;
+    tr->unmatched[t] = 0; /* a track coasting past max_coast_s takes no part */
     tr->det[t] = -1;
     tr->cluster[t] = 0;
     for (s = 0; s < S; s++) {

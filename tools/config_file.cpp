@@ -91,6 +91,13 @@ constexpr ConfigField kFields[] = {
     // lifecycle
     GTK_FIELD(F32, birth_confidence, "unmatched detections below this do not start tracks"),
     GTK_FIELD(F32, report_penalty, "weak tracks are reported while penalty < this (0: never)"),
+    // appearance where identity is decided (beyond the paper)
+    GTK_FIELD(F32, appearance_weight, "lambda_a: weight of the appearance distance in the matching cost"),
+    GTK_FIELD(F32, appearance_distance, "cosine distance at which the appearance cost saturates, (0,2]"),
+    GTK_FIELD(F32, appearance_rate, "share a matched descriptor takes in the track's reference, (0,1]"),
+    GTK_FIELD(F32, reid_s, "seconds a track lost past max_coast_s can still be re-identified (0: never)"),
+    GTK_FIELD(F32, reid_similarity, "cosine similarity a detection needs to re-identify a lost track"),
+    GTK_FIELD(F32, reid_radius, "re-identification radius: detection diagonals x (1 + seconds lost)"),
     // entrances: n_entrances comes after the entrance keys (each raises it)
     GTK_ENTRANCE(0),
     GTK_ENTRANCE(1),

@@ -23,6 +23,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "colour.hpp"
 #include "config_file.hpp"
 #include "gentrack/gentrack.h"
 #include "hog.hpp"
@@ -48,8 +49,12 @@ const char *kUsage =
     "  --config FILE    library parameters, key = value (see --print-config)\n"
     "  --frames A:B     only frames A..B (1-based, inclusive; A: or :B allowed)\n"
     "  --no-appearance  ignore img1/ and track on motion alone\n"
-    "  --hog KIND       integral (default): per-frame integral orientation histograms;\n"
-    "                   opencv: cv::HOGDescriptor per box (the slow reference, to compare)\n"
+    "  --appearance KIND  descriptor computed from img1/ for each box:\n"
+    "                   hog-colour (default): HoG (shape) and colour histograms (clothes),\n"
+    "                     both from per-frame integral images, 128 floats;\n"
+    "                   hog: HoG alone, the paper's descriptor, 72 floats;\n"
+    "                   hog-opencv: cv::HOGDescriptor per box (the slow classic, to compare)\n"
+    "  --hog KIND       0.1's flag: integral = --appearance hog, opencv = hog-opencv\n"
     "  --show           show the annotated frames in a window\n"
     "  --print-config   print the effective configuration and exit\n"
     "  --quiet          no progress bar or summary\n"
@@ -63,7 +68,7 @@ struct Options {
     uint64_t seed = 0;
     int first = 1, last = 0;  // last 0 = to the end (frame numbers fit an int: --frames checks)
     bool show = false, print_config = false, quiet = false, no_appearance = false;
-    bool opencv_hog = false;
+    std::string appearance = "hog-colour";
 };
 
 // A fatal error. Thrown, never std::exit(): unwinding runs the destructors,
@@ -137,11 +142,16 @@ Options parse_args(int argc, char **argv)
         else if (a == "--print-config") o.print_config = true;
         else if (a == "--quiet") o.quiet = true;
         else if (a == "--no-appearance") o.no_appearance = true;
+        else if (a == "--appearance") {
+            o.appearance = value();
+            if (o.appearance != "hog-colour" && o.appearance != "hog" && o.appearance != "hog-opencv")
+                die("--appearance: unknown kind '" + o.appearance + "'; available: hog-colour, hog, hog-opencv");
+        }
         else if (a == "--hog") {
             const std::string k = value();
             if (k != "integral" && k != "opencv")
                 die("--hog: unknown kind '" + k + "'; available: integral, opencv");
-            o.opencv_hog = k == "opencv";
+            o.appearance = k == "opencv" ? "hog-opencv" : "hog";
         }
         else die("unknown option '" + a + "' (see --help)");
     }
@@ -152,16 +162,51 @@ Options parse_args(int argc, char **argv)
     return o;
 }
 
-// Appearance: HoG descriptors for the library's callback, one integral
-// histogram set per frame.
+// Appearance for the library's callback: HoG and colour histograms from
+// integral images built once per frame, or cv::HOGDescriptor per box.
 struct Appearance {
     gtk::IntegralHog hog;
+    gtk::IntegralColour colour;
     bool opencv = false;    // cv::HOGDescriptor per box instead
+    bool with_colour = true;
     cv::Mat frame;          // the current frame, for the opencv path
     double seconds = 0.0;
     uint64_t boxes = 0;
     uint32_t out_len = 0;   // descriptor_len the tracker was configured with
-    int length() const { return opencv ? gtk::cv_hog_length() : hog.length(); }
+    // HoG and colour parts are unit vectors each; weighted so the whole is
+    // one too, the cosine is 0.49 x HoG's + 0.51 x colour's
+    static constexpr float kHogWeight = 0.7f;
+    int length() const
+    {
+        return opencv ? gtk::cv_hog_length() : hog.length() + (with_colour ? colour.length() : 0);
+    }
+    void set_frame(const cv::Mat &img)
+    {
+        if (opencv) {
+            frame = img;
+            return;
+        }
+        hog.set_frame(img);
+        if (with_colour)
+            colour.set_frame(img);
+    }
+    void describe(const gentrack_rect &b, float *out) const
+    {
+        if (opencv) {
+            gtk::cv_hog_describe(frame, b.x, b.y, b.w, b.h, out);
+            return;
+        }
+        hog.describe(b.x, b.y, b.w, b.h, out);
+        if (!with_colour)
+            return;
+        const int hl = hog.length(), cl = colour.length();
+        const float wc = std::sqrt(1.0f - kHogWeight * kHogWeight);
+        colour.describe(b.x, b.y, b.w, b.h, out + hl);
+        for (int k = 0; k < hl; k++)
+            out[k] *= kHogWeight;
+        for (int k = 0; k < cl; k++)
+            out[hl + k] *= wc;
+    }
 };
 
 int describe_cb(void *user, const gentrack_rect *boxes, uint32_t n, float *out)
@@ -173,13 +218,9 @@ int describe_cb(void *user, const gentrack_rect *boxes, uint32_t n, float *out)
     if ((uint32_t)a->length() != a->out_len)
         return -1;
     const auto t0 = Clock::now();
-    if (a->opencv) {
-        const int len = a->length();
-        for (uint32_t i = 0; i < n; i++)
-            gtk::cv_hog_describe(a->frame, boxes[i].x, boxes[i].y, boxes[i].w, boxes[i].h, out + (size_t)i * len);
-    } else {
-        a->hog.describe_batch(boxes, n, out);
-    }
+    const size_t len = (size_t)a->length();
+    for (uint32_t i = 0; i < n; i++)
+        a->describe(boxes[i], out + (size_t)i * len);
     a->seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     a->boxes += n;
     return 0;
@@ -307,6 +348,12 @@ gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t 
     // it is reported by validation below)
     cfg.frame_rate = (float)seq.frame_rate;
     cfg.descriptor_len = hog_len;
+    if (hog_len > 0 && o.appearance != "hog-colour") {
+        // HoG alone cannot tell two pedestrians apart well enough to decide
+        // identity (docs/accuracy.md): the paper's use, eq.3's f_s only
+        cfg.appearance_weight = 0.0f;
+        cfg.reid_s = 0.0f;
+    }
     if (o.have_seed)
         cfg.seed = o.seed;
     if (!o.config.empty())
@@ -315,7 +362,7 @@ gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t 
         cfg.assoc_mode = o.assoc_mode;
     if (hog_len > 0 && cfg.descriptor_len != hog_len)
         fail(o.config + ": descriptor_len = " + std::to_string(cfg.descriptor_len) + ", but the demo's " +
-             (o.opencv_hog ? "cv::HOGDescriptor" : "HoG") + " descriptor has " + std::to_string(hog_len) +
+             o.appearance + " descriptor has " + std::to_string(hog_len) +
              " floats per box; leave descriptor_len out (the demo sets it) or run with --no-appearance");
     const gentrack_status st = gentrack_config_validate(&cfg);
     if (st == GENTRACK_OK)
@@ -371,7 +418,8 @@ int run(const Options &o)
     const bool appearance = have_images && !o.no_appearance;
 
     Appearance app;
-    app.opencv = o.opencv_hog;
+    app.opencv = o.appearance == "hog-opencv";
+    app.with_colour = o.appearance == "hog-colour";
     const gentrack_config cfg = make_config(o, seq, appearance ? (uint32_t)app.length() : 0u);
     if (o.print_config) {
         std::cout << gtk::format_config(cfg);
@@ -390,7 +438,7 @@ int run(const Options &o)
     if (!o.quiet)
         std::cerr << "gentrack-demo: " << seq.name << ", " << seq.seq_length << " frames " << seq.width << "x"
                   << seq.height << ", " << dets.rows.size() << " detections; "
-                  << (appearance ? std::string(app.opencv ? "cv::HOGDescriptor" : "HoG") + " appearance from " + imgdir.string()
+                  << (appearance ? o.appearance + " appearance from " + imgdir.string()
                                  : std::string(have_images ? "motion only (--no-appearance)"
                                                            : "no img1/ folder: running on motion alone"))
                   << "\n";
@@ -438,10 +486,7 @@ int run(const Options &o)
             io_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
             if (appearance) {
                 const auto h0 = Clock::now();
-                if (app.opencv)
-                    app.frame = img;
-                else
-                    app.hog.set_frame(img);
+                app.set_frame(img);
                 app.seconds += std::chrono::duration<double>(Clock::now() - h0).count();
             }
         }

@@ -19,7 +19,7 @@ endif
 # Shared by the tools and their tests: MOTChallenge files, config files,
 # HoG descriptors, the scene simulator.
 tools_common = static_library('gentrack_tools_common',
-  'mot_io.cpp', 'config_file.cpp', 'hog.cpp', 'scene_sim.cpp',
+  'mot_io.cpp', 'config_file.cpp', 'hog.cpp', 'colour.cpp', 'scene_sim.cpp',
   dependencies : [gentrack_dep, opencv_dep, inih_dep],
   cpp_args : tool_cpp_args,
   override_options : ['cpp_std=c++17', 'warning_level=2'])

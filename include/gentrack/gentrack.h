@@ -91,6 +91,9 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_FRAME_RATE,    /* frame_rate not in [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] */
     GENTRACK_ERR_CFG_MOTION_MODEL,  /* velocity_model / coast_model unknown, or filter_gain_x not in (0, 1]
                                        or filter_gain_v not in [0, 1] */
+    GENTRACK_ERR_CFG_APPEARANCE,    /* appearance_weight not in [0, 1], appearance_distance not in (0, 2],
+                                       appearance_rate not in (0, 1], reid_s not in [0, GENTRACK_MAX_COAST_S_LIMIT],
+                                       reid_similarity not in [0, 1] or reid_radius not in (0, 100] */
     GENTRACK_STATUS_COUNT_          /* not a status: number of codes */
 } gentrack_status;
 
@@ -239,6 +242,18 @@ typedef struct gentrack_config {
     /* lifecycle */
     float birth_confidence;     /* unmatched detections below this do not start tracks */
     float report_penalty;       /* weak tracks are reported while penalty < this */
+
+    /* appearance where identity is decided (beyond the paper, whose appearance is eq.3's f_s in the
+     * PSO fitness only); active when detections have descriptors, from the callback or from
+     * gentrack_step_with_descriptors(). appearance_weight = 0 and reid_s = 0 give the paper's form. */
+    float appearance_weight;    /* lambda_a: eq.5 cost + lambda_a * min(1, (1 - cos) / appearance_distance) */
+    float appearance_distance;  /* cosine distance at which the appearance cost saturates, (0, 2] */
+    float appearance_rate;      /* share a matched detection's descriptor takes in the track's reference */
+    float reid_s;               /* a weak track past max_coast_s stays this long, matchable only by
+                                   re-identification (0: no re-identification) */
+    float reid_similarity;      /* cosine a new detection needs to re-identify such a track */
+    float reid_radius;          /* ... and its centre within reid_radius detection diagonals x
+                                   (1 + seconds lost) of the track's last position */
 
     uint32_t n_entrances;       /* entrance areas in use (<= GENTRACK_MAX_ENTRANCES) */
     gentrack_rect entrances[GENTRACK_MAX_ENTRANCES];
@@ -418,6 +433,9 @@ typedef struct gentrack_counters {
     uint32_t largest_cluster;       /* tracks in the largest cluster before any split */
     uint32_t shared_detections;     /* detections that fell in more than one cluster */
     uint32_t clusters_split;        /* clusters too large for the solver, split spatially */
+    uint32_t reidentified;          /* lost tracks matched again by re-identification */
+    uint32_t rematched;             /* pairs matched after the association by overlap alone (see
+                                       appearance_weight) */
 } gentrack_counters;
 
 /* One association cluster of this frame: a group of nearby tracks (group
@@ -453,6 +471,20 @@ typedef struct gentrack_result {
  */
 GENTRACK_API gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets,
                                            uint32_t n_dets, uint32_t frame, gentrack_result *out);
+
+/*
+ * gentrack_step() with one appearance descriptor per input detection: an
+ * embedding from the caller's re-identification network, say. descriptors
+ * holds n_dets * descriptor_len floats, detection after detection in the
+ * order of dets (NULL: as gentrack_step()). They take the place of the
+ * callback's call for the detections (the callback, when installed, still
+ * describes particles for eq.3); like the callback's, negative or non-finite
+ * values count as 0. GENTRACK_ERR_BAD_ARGUMENT when descriptors is not NULL
+ * but the tracker was configured with descriptor_len == 0.
+ */
+GENTRACK_API gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gentrack_detection *dets,
+                                                            uint32_t n_dets, const float *descriptors,
+                                                            uint32_t frame, gentrack_result *out);
 
 #ifdef __cplusplus
 }

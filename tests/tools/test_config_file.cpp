@@ -111,7 +111,7 @@ void test_table(void **state)
 {
     (void)state;
     const auto &fields = gtk::config_fields();
-    assert_int_equal(fields.size(), 19 + 42 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
+    assert_int_equal(fields.size(), 19 + 48 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
     std::set<std::string> names;
     std::vector<int> covered(sizeof(gentrack_config), 0);
     for (const gtk::ConfigField &f : fields) {
@@ -225,6 +225,12 @@ gentrack_config unusual()
     c.filter_gain_v = 1e-39f; // subnormal
     c.coast_spread = 999.5f;
     c.size_gate = 1.0000001f;
+    c.appearance_weight = 0.999f;
+    c.appearance_distance = 2.0f;
+    c.appearance_rate = 1e-38f;
+    c.reid_s = 0.0f;
+    c.reid_similarity = 0.123456789f;
+    c.reid_radius = 99.99f;
     c.eps_x = 0.1f / 3.0f;
     c.eps_v = 1e-40f; // subnormal
     c.lambda_x = 1.0f / 3.0f;
@@ -320,11 +326,21 @@ void test_format(void **state)
         assert_true(l.find(" = ") != std::string::npos);
         EXPECT_CONTAINS(l, std::string("  # ") + fields[i].description);
     }
-    // shortest exact floats, decimal integers
-    EXPECT_CONTAINS(text, "\neps_x             = 0.05   ");
-    EXPECT_CONTAINS(text, "\nmax_targets       = 256   ");
-    EXPECT_CONTAINS(text, "\nseed              = 11400714819323198485  # ");
-    EXPECT_CONTAINS(text, "\nentrance0         = 0,0,0,0  ");
+    // shortest exact floats, decimal integers; keys padded to one column
+    auto line_of = [&](const std::string &key) -> std::string {
+        for (const std::string &l : lines)
+            if (l.rfind(key + " ", 0) == 0)
+                return l;
+        fail_msg("no line for %s", key.c_str());
+        return {};
+    };
+    const std::size_t col = line_of("eps_x").find("= ");
+    for (const std::string &l : std::vector<std::string>(lines.begin() + 1, lines.end()))
+        assert_int_equal(l.find("= "), col);
+    EXPECT_CONTAINS(line_of("eps_x"), "= 0.05   ");
+    EXPECT_CONTAINS(line_of("max_targets"), "= 256   ");
+    EXPECT_CONTAINS(line_of("seed"), "= 11400714819323198485  # ");
+    EXPECT_CONTAINS(line_of("entrance0"), "= 0,0,0,0  ");
     EXPECT_CONTAINS(text, "(unused: n_entrances = 0)");
 }
 

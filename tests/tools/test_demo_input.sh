@@ -19,14 +19,22 @@ no_results() { [ ! -e "$1" ] && [ ! -e "$1.partial" ]; }
 "$bin/gentrack-sim" --out "$tmp/seq" --preset robot --frames 20 --seed 5 --images >/dev/null 2>&1 \
     || { echo "FAIL: gentrack-sim"; exit 1; }
 
-# 1. a config whose descriptor_len is not the HoG length: refused before the
-#    callback could write 72 floats per box into space for fewer
-for len in 16 71 73 0; do
+# 1. a config whose descriptor_len is not the descriptor's length: refused
+#    before the callback could write 128 (hog-colour) or 72 (hog) floats per
+#    box into space for fewer
+for len in 16 127 129 0; do
     echo "descriptor_len = $len" >"$tmp/desc.cfg"
     demo --seq "$tmp/seq" --out "$tmp/r1.txt" --config "$tmp/desc.cfg" --quiet
-    if [ "$(rc)" -eq 1 ] && says "desc.cfg: descriptor_len = $len" && says "72 floats" && no_results "$tmp/r1.txt"; then
-        ok "descriptor_len = $len with HoG refused, naming the config"
+    if [ "$(rc)" -eq 1 ] && says "desc.cfg: descriptor_len = $len" && says "128 floats" && no_results "$tmp/r1.txt"; then
+        ok "descriptor_len = $len with hog-colour refused, naming the config"
     else bad "descriptor_len = $len (rc $(rc))"; cat "$tmp/log"; fi
+done
+for len in 16 71 73 128; do
+    echo "descriptor_len = $len" >"$tmp/desc.cfg"
+    demo --seq "$tmp/seq" --out "$tmp/r1.txt" --config "$tmp/desc.cfg" --appearance hog --quiet
+    if [ "$(rc)" -eq 1 ] && says "descriptor_len = $len" && says "72 floats" && no_results "$tmp/r1.txt"; then
+        ok "descriptor_len = $len with hog refused"
+    else bad "descriptor_len = $len, --appearance hog (rc $(rc))"; cat "$tmp/log"; fi
 done
 echo "descriptor_len = 16" >"$tmp/desc.cfg"
 demo --seq "$tmp/seq" --out "$tmp/r1.txt" --config "$tmp/desc.cfg" --no-appearance --quiet

@@ -17,7 +17,7 @@ n_img=$(ls "$tmp/seq/img1" 2>/dev/null | wc -l)
 
 "$bin/gentrack-demo" --seq "$tmp/seq" --out "$tmp/res.txt" --video "$tmp/vid.avi" >"$tmp/demo.log" 2>&1 \
     && ok "demo ran with appearance" || { bad "demo failed"; cat "$tmp/demo.log"; }
-grep -q "HoG appearance" "$tmp/demo.log" && ok "demo used HoG appearance" || bad "demo did not say it used appearance"
+grep -q "hog-colour appearance" "$tmp/demo.log" && ok "demo used hog-colour appearance" || bad "demo did not say it used appearance"
 [ -s "$tmp/vid.avi" ] && ok "video written" || bad "no video"
 [ ! -e "$tmp/res.txt.partial" ] && ok "no partial file left" || bad "partial file left behind"
 # format: 10 fields, integer frame in 1..60, positive integer id, positive size, -1 tail
