@@ -22,7 +22,8 @@
 //    bins() (56 with the defaults).
 //
 // Counts are exact (uint32 integrals). Cost: set_frame O(W * H / downscale^2
-// * bins) (about 5 ms at 1080p), describe O(stripes * bins). Memory: (W/d+1)
+// * bins) (measured about 20 ms at 1080p, 3 ms at 640x480), describe
+// O(stripes * bins). Memory: (W/d+1)
 // * (H/d+1) * bins uint32 (58 MB at 1080p, 9 MB at 640x480).
 #ifndef GENTRACK_TOOLS_COLOUR_HPP
 #define GENTRACK_TOOLS_COLOUR_HPP

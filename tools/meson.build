@@ -37,6 +37,6 @@ gentrack_sim = executable('gentrack-sim', 'sim.cpp',
 gentrack_bench = executable('gentrack-bench', 'bench.cpp',
   dependencies : tools_common_dep, cpp_args : tool_cpp_args,
   override_options : tool_opts, install : true)
-install_data('gentrack-eval', 'gentrack-compare', install_dir : get_option('bindir'), install_mode : 'rwxr-xr-x')
+install_data('gentrack-eval', 'gentrack-compare', 'gentrack-derive', install_dir : get_option('bindir'), install_mode : 'rwxr-xr-x')
 gentrack_eval = files('gentrack-eval')
 hog_bench = executable('gentrack-hog-bench', 'hog_bench.cpp', dependencies : tools_common_dep, cpp_args : tool_cpp_args, override_options : tool_opts)

@@ -1,7 +1,7 @@
 #!/bin/sh
 # README command one. On a fresh Debian/Ubuntu machine: installs the system
 # packages it needs, builds gentrack and its tools, simulates a small robot
-# scene with images, tracks it with HoG appearance, evaluates the result with
+# scene with images, tracks it with HoG and colour appearance, evaluates the result with
 # TrackEval and writes results, metrics and an annotated video into one
 # folder. Nothing is downloaded beyond the package registries (apt, PyPI).
 #   sh tools/quickstart.sh [OUTDIR]      (default: out/quickstart)
