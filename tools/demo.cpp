@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -382,18 +383,35 @@ gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t 
     fail((o.config.empty() ? std::string("configuration") : o.config) + ": " + gentrack_strerror(st));
 }
 
-// The tracker in an arena of exactly gentrack_mem_size() bytes; an arena
-// the machine cannot allocate is an error naming the size and its origin.
+// This machine's physical memory in bytes, or 0 when it cannot be read.
+size_t physical_memory()
+{
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || page <= 0)
+        return 0;
+    const unsigned long long bytes = (unsigned long long)pages * (unsigned long long)page;
+    return bytes > SIZE_MAX ? SIZE_MAX : (size_t)bytes;
+}
+
+// The tracker in an arena of exactly gentrack_mem_size() bytes. An arena
+// larger than the machine's physical memory is refused before any
+// allocation (sanitizer allocators abort instead of throwing), and one the
+// allocator still refuses is the same error: both name the size and origin.
 gentrack_tracker *make_tracker(const gentrack_config &cfg, const Options &o, std::vector<uint64_t> &arena)
 {
     const size_t need = gentrack_mem_size(&cfg);
+    const std::string why = "cannot allocate the tracker's arena of " + std::to_string(need) +
+                            " bytes (max_targets " + std::to_string(cfg.max_targets) + ", max_detections " +
+                            std::to_string(cfg.max_detections) + ", particles " + std::to_string(cfg.particles) +
+                            ", descriptor_len " + std::to_string(cfg.descriptor_len) +
+                            (o.config.empty() ? "" : ", from " + o.config) + ")";
+    const size_t phys = physical_memory();
+    if (phys != 0 && need > phys)
+        fail(why + ": this machine has " + std::to_string(phys) + " bytes");
     try {
         arena.assign((need + 7) / 8, 0);
     } catch (const std::bad_alloc &) {
-        fail("cannot allocate the tracker's arena of " + std::to_string(need) + " bytes (max_targets " +
-             std::to_string(cfg.max_targets) + ", max_detections " + std::to_string(cfg.max_detections) +
-             ", particles " + std::to_string(cfg.particles) + ", descriptor_len " +
-             std::to_string(cfg.descriptor_len) + (o.config.empty() ? "" : ", from " + o.config) + ")");
+        fail(why);
     }
     gentrack_tracker *trk = nullptr;
     if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)

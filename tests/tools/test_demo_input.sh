@@ -94,11 +94,10 @@ if [ -n "$cell" ]; then
 fi
 
 # 6. an arena larger than any memory: an error naming the size and the config
-#    (not a bare std::bad_alloc). Under ASan, allocator_may_return_null makes
-#    the failed allocation throw std::bad_alloc as it does in other builds.
+#    (not a bare std::bad_alloc, and not an allocator abort under ASan: the
+#    demo compares the size with the machine's memory before allocating).
 printf 'max_targets = 4096\nparticles = 1024\ndescriptor_len = 4096\n' >"$tmp/huge.cfg"
-ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}allocator_may_return_null=1" \
-    demo --seq "$tmp/short" --out "$tmp/r6.txt" --config "$tmp/huge.cfg" --quiet
+demo --seq "$tmp/short" --out "$tmp/r6.txt" --config "$tmp/huge.cfg" --quiet
 [ "$(rc)" -eq 1 ] && says "arena of [0-9]* bytes" && says "huge.cfg" && no_results "$tmp/r6.txt" \
     && ok "arena too large: named with its size and config" || { bad "huge arena (rc $(rc))"; cat "$tmp/log"; }
 
