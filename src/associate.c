@@ -50,7 +50,7 @@ static float match_cost(const gentrack_config *cfg, const gentrack_particles *p,
 
 static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
                             gentrack_dets *d, gentrack_assoc_scratch *sc, uint32_t first,
-                            gentrack_counters *ctr)
+                            gentrack_counters *ctr, gentrack_stopwatch *sw)
 {
     const uint32_t T = tr->n;
     const uint32_t coast_frames = gentrack_coast_frames(cfg);
@@ -90,9 +90,11 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
             }
         }
     }
+    gentrack_lap(sw, GENTRACK_STAGE_COST);
     if (gentrack_assign_solve(sc->cost, NULL, nr, nc, nc, cfg->cost_ceiling, sc->ws, sc->ws_size,
                               sc->row_to_col, NULL, &res) != GENTRACK_OK)
         return; /* unreachable: sizes are within the workspace's capacity */
+    gentrack_lap(sw, GENTRACK_STAGE_ASSIGN);
     for (i = 0; i < nr; i++) {
         if (sc->row_to_col[i] >= 0) {
             const uint32_t t = sc->rows[i], k = sc->cols[sc->row_to_col[i]];
@@ -104,7 +106,7 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
 
 void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
                                const gentrack_particles *p, gentrack_dets *d,
-                               gentrack_assoc_scratch *sc, gentrack_counters *ctr)
+                               gentrack_assoc_scratch *sc, gentrack_counters *ctr, gentrack_stopwatch *sw)
 {
     const uint32_t T = tr->n, D = d->n, N = T + D;
     const uint32_t coast_frames = gentrack_coast_frames(cfg);
@@ -135,7 +137,7 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
     }
     for (i = 0; i < N; i++)
         if (sc->uf[i] == i && sc->next[i] != UINT32_MAX)
-            solve_component(cfg, tr, p, d, sc, sc->head[i], ctr);
+            solve_component(cfg, tr, p, d, sc, sc->head[i], ctr, sw);
 }
 
 /* Stage 2: the eq.12 mask and the eq.5 costs of the valid pairs of every
@@ -256,18 +258,32 @@ static void resolve_shared(const gentrack_config *cfg, const gentrack_dets *d, c
     }
 }
 
-void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *tr,
-                                  const gentrack_particles *p, gentrack_dets *d, gentrack_clusters *cl,
-                                  gentrack_assoc_scratch *sc, gentrack_counters *ctr)
+void gentrack_associate_costs(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
+                              gentrack_dets *d, const gentrack_clusters *cl, gentrack_assoc_scratch *sc,
+                              gentrack_counters *ctr)
 {
-    uint32_t c, i, j, e;
-
+    uint32_t i, j;
     for (i = 0; i < tr->n; i++)
         tr->det[i] = -1;
     for (j = 0; j < d->n; j++)
         d->track[j] = -1;
     cluster_costs(cfg, tr, p, d, cl, sc, ctr);
     resolve_shared(cfg, d, cl, sc);
+}
+
+void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *tr,
+                                  const gentrack_particles *p, gentrack_dets *d, gentrack_clusters *cl,
+                                  gentrack_assoc_scratch *sc, gentrack_counters *ctr)
+{
+    gentrack_associate_costs(cfg, tr, p, d, cl, sc, ctr);
+    gentrack_associate_assign(cfg, tr, d, cl, sc, ctr);
+}
+
+void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
+                               gentrack_clusters *cl, gentrack_assoc_scratch *sc, gentrack_counters *ctr)
+{
+    uint32_t c, i, j, e;
+
     /* stage 4: one assignment per cluster on its final local costs */
     for (c = 0; c < cl->n; c++) {
         const uint32_t *rows = &cl->trk_idx[cl->trk_off[c]], *cols = &cl->det_idx[cl->det_off[c]];

@@ -13,6 +13,7 @@
 #include "cluster.h"
 #include "gentrack/gentrack.h"
 #include "state.h"
+#include "stopwatch.h"
 
 /* One valid pair of a cluster, local indices (eq.12 passed, eq.5 cost). */
 typedef struct gentrack_pair {
@@ -44,16 +45,29 @@ typedef struct gentrack_assoc_scratch {
 /* Cluster-aware association (section 2.2, stages 2-4) over the clusters of
  * gentrack_cluster_build: eq.12 mask and sparse eq.5 costs per cluster,
  * shared detections resolved by representative costs, one assignment per
- * cluster. Fills tr->det, d->track, the cluster summaries and counters. */
+ * cluster. Fills tr->det, d->track, the cluster summaries and counters.
+ * The same as gentrack_associate_costs then gentrack_associate_assign. */
 void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *tr,
                                   const gentrack_particles *p, gentrack_dets *d, gentrack_clusters *cl,
                                   gentrack_assoc_scratch *sc, gentrack_counters *ctr);
 
+/* Stages 2-3: clears the matches, costs the valid pairs of every cluster
+ * and resolves the shared detections. */
+void gentrack_associate_costs(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
+                              gentrack_dets *d, const gentrack_clusters *cl, gentrack_assoc_scratch *sc,
+                              gentrack_counters *ctr);
+
+/* Stage 4: one assignment per cluster on the costs of
+ * gentrack_associate_costs; fills matches and cluster summaries. */
+void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
+                               gentrack_clusters *cl, gentrack_assoc_scratch *sc, gentrack_counters *ctr);
+
 /* Matches tracks to detections: fills tr->det and d->track (-1 unmatched)
- * and the association counters. */
+ * and the association counters. sw (may be NULL) times the mask and costs
+ * of each component apart from its assignment. */
 void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
                                const gentrack_particles *p, gentrack_dets *d,
-                               gentrack_assoc_scratch *sc, gentrack_counters *ctr);
+                               gentrack_assoc_scratch *sc, gentrack_counters *ctr, gentrack_stopwatch *sw);
 
 /*
  * After an association that used appearance: a track and a detection both

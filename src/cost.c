@@ -4,6 +4,7 @@
 
 #include "geometry.h"
 #include "pso.h"
+#include "sample.h"
 
 float gentrack_appearance_cost(const gentrack_config *cfg, const float *ref, const float *desc, uint32_t A)
 {
@@ -33,43 +34,79 @@ float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *parti
     return cfg->sigma_u * (1.0f - iou) + cfg->sigma_d * gentrack_box_dist_cost(particle, det);
 }
 
-/*
- * The hot loop of the tracker: S particle costs per valid pair. Particles
- * always have finite centres and sides >= GENTRACK_MIN_SIDE, detections were
- * validated on intake (sides <= GENTRACK_MAX_BOX_SIDE, so areas and squared
- * sides cannot overflow), so this kernel skips the invalid-box handling of
- * geometry.c and works on the particle arrays directly (it vectorises). It
- * computes the same eq.6 quantities as gentrack_motion_cost; the tests hold
- * the two to 1e-5 of each other.
- */
-float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
-                         const gentrack_box *det, float conf, float penalty)
-{
-    const uint32_t S = p->per_target, base = t * S;
-    const float *pu = p->x[0] + base, *pv = p->x[1] + base, *pw = p->x[2] + base, *ph = p->x[3] + base;
-    /* edges relative to the detection centre, so small boxes far from the
-     * image origin keep their overlap exact */
-    const float dx1 = 0.5f * det->w, dx0 = -dx1;
-    const float dy1 = 0.5f * det->h, dy0 = -dy1;
-    const float darea = det->w * det->h, ddiag = sqrtf(det->w * det->w + det->h * det->h);
-    const float wh = cfg->iou_height_weight, su = cfg->sigma_u, sd = cfg->sigma_d;
-    float sum = 0.0f;
-    uint32_t s;
+/* The eq.6 particle terms of one pair for m particles, into out[]: the
+ * loop has no reduction, so it vectorises. Edges are relative to the
+ * detection centre, so small boxes far from the image origin keep their
+ * overlap exact. */
+typedef struct det_consts {
+    float u, v, dx1, dy1, area, diag;
+} det_consts;
 
-    for (s = 0; s < S; s++) {
-        const float du = pu[s] - det->u, dv = pv[s] - det->v;
+static void particle_terms(const float *restrict pu, const float *restrict pv, const float *restrict pw,
+                           const float *restrict ph, uint32_t m, const det_consts *dc, float wh, float su, float sd,
+                           float *restrict out)
+{
+    const float du0 = dc->u, dv0 = dc->v, dx1 = dc->dx1, dx0 = -dx1, dy1 = dc->dy1, dy0 = -dy1;
+    const float darea = dc->area, ddiag = dc->diag;
+    uint32_t s;
+    for (s = 0; s < m; s++) {
+        const float du = pu[s] - du0, dv = pv[s] - dv0;
         const float x0 = du - 0.5f * pw[s], x1 = du + 0.5f * pw[s];
         const float y0 = dv - 0.5f * ph[s], y1 = dv + 0.5f * ph[s];
-        const float iw = (x1 < dx1 ? x1 : dx1) - (x0 > dx0 ? x0 : dx0);
+        const float iwr = (x1 < dx1 ? x1 : dx1) - (x0 > dx0 ? x0 : dx0);
         const float ihr = (y1 < dy1 ? y1 : dy1) - (y0 > dy0 ? y0 : dy0);
-        const float ih = ihr > 0.0f ? ihr : 0.0f;
-        const float inter = iw > 0.0f ? iw * ih : 0.0f;
+        const float iw = iwr > 0.0f ? iwr : 0.0f, ih = ihr > 0.0f ? ihr : 0.0f;
+        const float inter = iw * ih;
         const float iou2 = inter / (pw[s] * ph[s] + darea - inter);
         const float hunion = (y1 > dy1 ? y1 : dy1) - (y0 < dy0 ? y0 : dy0);
         const float iou = (1.0f - wh) * iou2 + wh * (ih / hunion);
         const float dm = 0.5f * (sqrtf(pw[s] * pw[s] + ph[s] * ph[s]) + ddiag);
         const float cd = sqrtf(du * du + dv * dv) / dm;
-        sum += su * (1.0f - iou) + sd * (cd < 1.0f ? cd : 1.0f);
+        const float cdc = cd < 1.0f ? cd : 1.0f;
+        out[s] = su * (1.0f - iou) + sd * cdc;
+    }
+}
+
+/* Sum of n values in a fixed order (four running sums, then their sum), the
+ * same on every platform and build. */
+static float fixed_order_sum(const float *v, uint32_t n)
+{
+    float a0 = 0.0f, a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
+    uint32_t s = 0;
+    for (; s + 4u <= n; s += 4u) {
+        a0 += v[s];
+        a1 += v[s + 1u];
+        a2 += v[s + 2u];
+        a3 += v[s + 3u];
+    }
+    for (; s < n; s++)
+        a0 += v[s];
+    return (a0 + a1) + (a2 + a3);
+}
+
+/*
+ * The hot loop of the tracker: S particle costs per valid pair. Particles
+ * always have finite centres and sides >= GENTRACK_MIN_SIDE, detections were
+ * validated on intake (sides <= GENTRACK_MAX_BOX_SIDE, so areas and squared
+ * sides cannot overflow), so this kernel skips the invalid-box handling of
+ * geometry.c and works on the particle arrays directly, a chunk at a time.
+ * It computes the same eq.6 quantities as gentrack_motion_cost; the tests
+ * hold the two to 1e-5 of each other. Linear in S.
+ */
+float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                         const gentrack_box *det, float conf, float penalty)
+{
+    const uint32_t S = p->per_target, base = t * S;
+    const det_consts dc = {det->u, det->v, 0.5f * det->w, 0.5f * det->h, det->w * det->h,
+                           sqrtf(det->w * det->w + det->h * det->h)};
+    float terms[GENTRACK_PARTICLE_CHUNK], sum = 0.0f;
+    uint32_t s;
+
+    for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
+        const uint32_t m = S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK, i = base + s;
+        particle_terms(p->x[0] + i, p->x[1] + i, p->x[2] + i, p->x[3] + i, m, &dc, cfg->iou_height_weight,
+                       cfg->sigma_u, cfg->sigma_d, terms);
+        sum += fixed_order_sum(terms, m);
     }
     return cfg->lambda_p * (sum / (float)S) + cfg->lambda_d * (1.0f - conf) + cfg->lambda_h * penalty;
 }

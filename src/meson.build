@@ -24,7 +24,12 @@ elif get_option('guards').disabled()
   gentrack_c_args += '-DGENTRACK_NO_GUARDS=1'
 endif
 # The library must not depend on a hosted environment: no heap, no stdio.
-gentrack_c_args += cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno')
+# -ffp-contract=off keeps every product rounded on its own (the same floats
+# on x86-64 and ARM); -fno-math-errno and -fno-trapping-math change no value
+# (the library reads neither errno nor FP exception flags) but let the
+# particle loops vectorise: sqrtf becomes one instruction and a select after
+# an arithmetic operation no longer has to stay a branch.
+gentrack_c_args += cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno', '-fno-trapping-math')
 
 install_headers('../include/gentrack/gentrack.h', subdir : 'gentrack')
 

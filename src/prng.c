@@ -4,6 +4,10 @@
 #include <math.h>
 #include <stddef.h>
 
+#if defined(__SSE2__) && !defined(GENTRACK_NO_SIMD)
+#include <emmintrin.h>
+#endif
+
 static int finite_f(float x) { return fabsf(x) <= FLT_MAX; }
 
 void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream)
@@ -86,4 +90,116 @@ float gentrack_rng_symmetric(gentrack_rng *r, float a)
     else if (x <= -a)
         x = -nextafterf(a, 0.0f);
     return x;
+}
+
+void gentrack_lanes_seed(gentrack_lanes *l, uint64_t seed, uint64_t stream)
+{
+    gentrack_rng r;
+    uint32_t j, k;
+    if (l == NULL)
+        return;
+    gentrack_rng_seed(&r, seed, stream);
+    for (j = 0; j < GENTRACK_RNG_LANES; j++) {
+        uint32_t any = 0;
+        for (k = 0; k < 4; k++) {
+            l->s[k][j] = gentrack_rng_u32(&r);
+            any |= l->s[k][j];
+        }
+        if (any == 0)
+            l->s[0][j] = 1u; /* xoshiro's one forbidden state */
+    }
+}
+
+/* Steps every lane n / GENTRACK_RNG_LANES times (n a multiple of it) and
+ * writes each output's top 24 bits k as a float, lane j's at out[i + j]:
+ * k * 2^-24 in [0, 1), or with sym (2k - (2^24 - 1)) * 2^-24, an odd
+ * multiple of 2^-24 in (-1, 1) (exact in float, symmetric about 0). With
+ * SSE2 the eight lanes are two vectors per state word; otherwise plain
+ * 32-bit code. Both compute the same integers and the same exact floats,
+ * so results do not depend on the build. */
+#if defined(__SSE2__) && !defined(GENTRACK_NO_SIMD)
+static __m128i lanes_out(__m128i sum, int sym)
+{
+    const __m128i k = _mm_srli_epi32(sum, 8);
+    return sym ? _mm_sub_epi32(_mm_slli_epi32(k, 1), _mm_set1_epi32(0xFFFFFF)) : k;
+}
+
+static void lanes_fill(gentrack_lanes *l, float *out, uint32_t n, int sym)
+{
+    __m128i a0 = _mm_loadu_si128((const __m128i *)&l->s[0][0]), a1 = _mm_loadu_si128((const __m128i *)&l->s[0][4]);
+    __m128i b0 = _mm_loadu_si128((const __m128i *)&l->s[1][0]), b1 = _mm_loadu_si128((const __m128i *)&l->s[1][4]);
+    __m128i c0 = _mm_loadu_si128((const __m128i *)&l->s[2][0]), c1 = _mm_loadu_si128((const __m128i *)&l->s[2][4]);
+    __m128i d0 = _mm_loadu_si128((const __m128i *)&l->s[3][0]), d1 = _mm_loadu_si128((const __m128i *)&l->s[3][4]);
+    const __m128 scale = _mm_set1_ps(0x1p-24f);
+    uint32_t i;
+    for (i = 0; i < n; i += GENTRACK_RNG_LANES) {
+        const __m128i r0 = lanes_out(_mm_add_epi32(a0, d0), sym), r1 = lanes_out(_mm_add_epi32(a1, d1), sym);
+        const __m128i t0 = _mm_slli_epi32(b0, 9), t1 = _mm_slli_epi32(b1, 9);
+        c0 = _mm_xor_si128(c0, a0);
+        c1 = _mm_xor_si128(c1, a1);
+        d0 = _mm_xor_si128(d0, b0);
+        d1 = _mm_xor_si128(d1, b1);
+        b0 = _mm_xor_si128(b0, c0);
+        b1 = _mm_xor_si128(b1, c1);
+        a0 = _mm_xor_si128(a0, d0);
+        a1 = _mm_xor_si128(a1, d1);
+        c0 = _mm_xor_si128(c0, t0);
+        c1 = _mm_xor_si128(c1, t1);
+        d0 = _mm_or_si128(_mm_slli_epi32(d0, 11), _mm_srli_epi32(d0, 21));
+        d1 = _mm_or_si128(_mm_slli_epi32(d1, 11), _mm_srli_epi32(d1, 21));
+        _mm_storeu_ps(&out[i], _mm_mul_ps(_mm_cvtepi32_ps(r0), scale));
+        _mm_storeu_ps(&out[i + 4], _mm_mul_ps(_mm_cvtepi32_ps(r1), scale));
+    }
+    _mm_storeu_si128((__m128i *)&l->s[0][0], a0);
+    _mm_storeu_si128((__m128i *)&l->s[0][4], a1);
+    _mm_storeu_si128((__m128i *)&l->s[1][0], b0);
+    _mm_storeu_si128((__m128i *)&l->s[1][4], b1);
+    _mm_storeu_si128((__m128i *)&l->s[2][0], c0);
+    _mm_storeu_si128((__m128i *)&l->s[2][4], c1);
+    _mm_storeu_si128((__m128i *)&l->s[3][0], d0);
+    _mm_storeu_si128((__m128i *)&l->s[3][4], d1);
+}
+#else
+static void lanes_fill(gentrack_lanes *l, float *out, uint32_t n, int sym)
+{
+    uint32_t i, j;
+    for (i = 0; i < n; i += GENTRACK_RNG_LANES) {
+        for (j = 0; j < GENTRACK_RNG_LANES; j++) {
+            const uint32_t a = l->s[0][j], b = l->s[1][j], c = l->s[2][j] ^ a, d = l->s[3][j] ^ b;
+            const int32_t k = (int32_t)((a + l->s[3][j]) >> 8);
+            out[i + j] = (float)(sym ? 2 * k - (int32_t)0xFFFFFF : k) * 0x1p-24f;
+            l->s[0][j] = a ^ d;
+            l->s[1][j] = b ^ c;
+            l->s[2][j] = c ^ (b << 9);
+            l->s[3][j] = (d << 11) | (d >> 21);
+        }
+    }
+}
+#endif
+
+/* n draws: whole steps straight into out, a last partial one through a
+ * buffer (its extra draws are discarded). */
+static void lanes_draw(gentrack_lanes *l, float *out, uint32_t n, int sym)
+{
+    const uint32_t whole = n / GENTRACK_RNG_LANES * GENTRACK_RNG_LANES;
+    float tail[GENTRACK_RNG_LANES];
+    uint32_t j;
+    if (l == NULL)
+        return;
+    lanes_fill(l, out, whole, sym);
+    if (whole == n)
+        return;
+    lanes_fill(l, tail, GENTRACK_RNG_LANES, sym);
+    for (j = 0; whole + j < n; j++)
+        out[whole + j] = tail[j];
+}
+
+void gentrack_lanes_unit(gentrack_lanes *l, float *out, uint32_t n)
+{
+    lanes_draw(l, out, n, 0);
+}
+
+void gentrack_lanes_symmetric(gentrack_lanes *l, float *out, uint32_t n)
+{
+    lanes_draw(l, out, n, 1);
 }

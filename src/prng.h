@@ -58,4 +58,33 @@ float gentrack_rng_uniform(gentrack_rng *r, float lo, float hi);
 /* Float in (-a, a), the perturbation U of eq.1; a <= 0 or non-finite gives 0. */
 float gentrack_rng_symmetric(gentrack_rng *r, float a);
 
+/*
+ * Lane generator for the particle stages: GENTRACK_RNG_LANES independent
+ * xoshiro128+ generators (Blackman & Vigna) stepped together, so a block of
+ * draws is a handful of 32-bit adds, shifts and xors per lane that the
+ * compiler turns into SIMD on hosts and that a Cortex-M runs without the
+ * 64-bit multiply PCG32 needs. Each output uses the top 24 bits of a lane's
+ * sum (the low bits of xoshiro128+ are its weak ones). The lanes are seeded
+ * from PCG32(seed, stream) and never all zero; one seed gives the same
+ * sequence on every platform and in every build.
+ */
+#define GENTRACK_RNG_LANES 8u
+
+typedef struct gentrack_lanes {
+    uint32_t s[4][GENTRACK_RNG_LANES];
+} gentrack_lanes;
+
+/* Seeds every lane from PCG32(seed, stream). l == NULL is ignored. */
+void gentrack_lanes_seed(gentrack_lanes *l, uint64_t seed, uint64_t stream);
+
+/* n floats in [0, 1), multiples of 2^-24 (as gentrack_rng_unit). Steps the
+ * lanes ceil(n / GENTRACK_RNG_LANES) times; lane j writes out[j], out[j + L],
+ * ...; the draws of a last partial step beyond n are discarded. Cost: linear
+ * in n. */
+void gentrack_lanes_unit(gentrack_lanes *l, float *out, uint32_t n);
+
+/* n floats in (-1, 1), odd multiples of 2^-24 (as gentrack_rng_symmetric
+ * with a = 1), symmetric about 0; same stepping as gentrack_lanes_unit. */
+void gentrack_lanes_symmetric(gentrack_lanes *l, float *out, uint32_t n);
+
 #endif

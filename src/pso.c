@@ -1,5 +1,6 @@
 #include "pso.h"
 
+#include <float.h>
 #include <math.h>
 
 #include "sample.h"
@@ -49,18 +50,30 @@ void gentrack_find_neighbours(const gentrack_config *cfg, gentrack_tracks *tr)
     }
 }
 
+/* eq.3 f_m from a squared distance: 1 - min(|e| / d_om, 1); 0 for NaN. */
+static inline float motion_fit(float e2, float d_om)
+{
+    /* both operands computed, then a select: vectorises (and NaN gives 0) */
+    const float f = 1.0f - sqrtf(e2) / d_om;
+    return f > 0.0f ? f : 0.0f;
+}
+
+static int norm_ok(float d_om)
+{
+    return d_om > 0.0f && isfinite(d_om);
+}
+
 float gentrack_fitness_motion(const float a[4], const float b[4], float d_om)
 {
-    float s = 0.0f, d;
+    float s = 0.0f;
     int k;
-    if (!(d_om > 0.0f) || !isfinite(d_om))
+    if (!norm_ok(d_om))
         return 0.0f;
     for (k = 0; k < 4; k++) {
         const float e = a[k] - b[k];
         s += e * e;
     }
-    d = sqrtf(s) / d_om;
-    return d >= 1.0f || d != d ? 0.0f : 1.0f - d;
+    return motion_fit(s, d_om);
 }
 
 float gentrack_cosine(const float *a, const float *b, uint32_t n)
@@ -100,78 +113,143 @@ static void consts_of(const gentrack_pso_ctx *c, uint32_t t, track_consts *k)
     k->vs_max = centre_dist(mb.vmax[0] + mb.uv[0], mb.vmax[1] + mb.uv[1]);
 }
 
-static float social_k(const gentrack_pso_ctx *c, uint32_t t, const float x[4], const track_consts *kc)
+/* The four component arrays of m particle positions. */
+typedef struct chunk_pos {
+    const float *x[4];
+} chunk_pos;
+
+/*
+ * eq.4 for m positions (u, v of pos) of track t, into out[]. The loops run
+ * over the positions for each neighbour, so they vectorise; each position
+ * still sums its neighbours in order, as a scalar loop would.
+ */
+static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos *pos, uint32_t m,
+                         const track_consts *kc, float *out)
 {
     const gentrack_tracks *tr = c->tr;
     const gentrack_config *cfg = c->cfg;
     const uint32_t n = tr->n_nei[t];
-    const gentrack_box *me = &tr->box[t];
     const uint32_t *nei = &tr->nei[t * GENTRACK_MAX_NEIGHBOURS];
-    const float eps2 = kc->eps2, vs_max = kc->vs_max;
-    const float pvu = x[0] - me->u, pvv = x[1] - me->v;
-    float sp = 0.0f, sv = 0.0f;
-    uint32_t k;
+    const float mu = tr->box[t].u, mv = tr->box[t].v;
+    /* min(d, bound) / bound as min(d / bound, 1), with the reciprocal taken
+     * once per track. |V_s^max| = 0 makes every velocity term 1: a zero
+     * reciprocal and a floor of 1 give max(0, 1) = 1 without a division by 0 */
+    const float ie = 1.0f / kc->eps2;
+    const int vzero = !(kc->vs_max > 0.0f);
+    const float iv = vzero ? 0.0f : 1.0f / kc->vs_max, q_min = vzero ? 1.0f : 0.0f;
+    const float *xu = pos->x[0], *xv = pos->x[1];
+    float sp[GENTRACK_PARTICLE_CHUNK], sv[GENTRACK_PARTICLE_CHUNK];
+    uint32_t k, s;
 
-    if (n == 0)
-        return 1.0f;
+    if (n == 0) {
+        for (s = 0; s < m; s++)
+            out[s] = 1.0f;
+        return;
+    }
+    for (s = 0; s < m; s++)
+        sp[s] = sv[s] = 0.0f;
     for (k = 0; k < n; k++) {
         const uint32_t j = nei[k];
-        const float dp = centre_dist(x[0] - tr->box[j].u, x[1] - tr->box[j].v);
-        const float dv = centre_dist(pvu - tr->vel[4 * j], pvv - tr->vel[4 * j + 1]);
-        sp += (dp < eps2 ? dp : eps2) / eps2;
-        sv += vs_max > 0.0f ? (dv < vs_max ? dv : vs_max) / vs_max : 1.0f;
+        const float ju = tr->box[j].u, jv = tr->box[j].v, ku = tr->vel[4 * j], kv = tr->vel[4 * j + 1];
+        for (s = 0; s < m; s++) {
+            const float du = xu[s] - ju, dv = xv[s] - jv;
+            const float wu = (xu[s] - mu) - ku, wv = (xv[s] - mv) - kv;
+            const float p = sqrtf(du * du + dv * dv) * ie, qr = sqrtf(wu * wu + wv * wv) * iv;
+            const float q = qr > q_min ? qr : q_min;
+            sp[s] += p < 1.0f ? p : 1.0f;
+            sv[s] += q < 1.0f ? q : 1.0f;
+        }
     }
-    return (cfg->xi_p * sp + cfg->xi_v * sv) / (float)n;
+    for (s = 0; s < m; s++)
+        out[s] = (cfg->xi_p * sp[s] + cfg->xi_v * sv[s]) / (float)n;
 }
 
 float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float x[4])
 {
+    const chunk_pos pos = {{&x[0], &x[1], &x[2], &x[3]}};
     track_consts k;
+    float out;
     consts_of(c, t, &k);
-    return social_k(c, t, x, &k);
+    social_chunk(c, t, &pos, 1, &k, &out);
+    return out;
 }
 
-static void particle_pos(const gentrack_particles *p, uint32_t i, float out[4])
+/* eq.3 f_m of m positions against one reference box, into out[]. */
+static void motion_to_box(const chunk_pos *pos, uint32_t m, const gentrack_box *ref, float d_om, float *out)
 {
-    int k;
-    for (k = 0; k < 4; k++)
-        out[k] = p->x[k][i];
+    const float r0 = ref->u, r1 = ref->v, r2 = ref->w, r3 = ref->h;
+    uint32_t s;
+    for (s = 0; s < m; s++) {
+        const float e0 = pos->x[0][s] - r0, e1 = pos->x[1][s] - r1;
+        const float e2 = pos->x[2][s] - r2, e3 = pos->x[3][s] - r3;
+        out[s] = motion_fit(((e0 * e0 + e1 * e1) + e2 * e2) + e3 * e3, d_om);
+    }
 }
 
-static float fitness_k(const gentrack_pso_ctx *c, uint32_t t, uint32_t s, const track_consts *kc)
+/* eq.3 f_m of m positions against m other positions, into out[]. */
+static void motion_to_each(const chunk_pos *pos, const chunk_pos *ref, uint32_t m, float d_om, float *out)
+{
+    uint32_t s;
+    for (s = 0; s < m; s++) {
+        const float e0 = pos->x[0][s] - ref->x[0][s], e1 = pos->x[1][s] - ref->x[1][s];
+        const float e2 = pos->x[2][s] - ref->x[2][s], e3 = pos->x[3][s] - ref->x[3][s];
+        out[s] = motion_fit(((e0 * e0 + e1 * e1) + e2 * e2) + e3 * e3, d_om);
+    }
+}
+
+/* eq.3's appearance terms of m particles from index i0, added to fh, fp. */
+static void appearance_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t i0, uint32_t m, float *fh, float *fp)
+{
+    const gentrack_particles *p = c->p;
+    const uint32_t A = c->desc_len;
+    uint32_t s;
+    for (s = 0; s < m; s++) {
+        const float *dx = &p->desc[(size_t)(i0 + s) * A];
+        if (c->tr->has_ref[t])
+            fh[s] += c->lambda_s * gentrack_cosine(dx, &c->tr->ref_desc[(size_t)t * A], A);
+        fp[s] += c->lambda_s * gentrack_cosine(dx, &p->prev_desc[(size_t)(i0 + s) * A], A);
+    }
+}
+
+/* eq.2 fitness of the m particles of track t from index i0, into f[]. */
+static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t i0, uint32_t m, const track_consts *kc,
+                          float *f)
 {
     const gentrack_config *cfg = c->cfg;
     const gentrack_particles *p = c->p;
-    const gentrack_tracks *tr = c->tr;
-    const uint32_t i = t * p->per_target + s;
-    const gentrack_box *pred = &tr->pred[t];
-    const float ref[4] = {pred->u, pred->v, pred->w, pred->h};
-    float x[4], px[4], fh, fp;
-    int k;
+    const chunk_pos pos = {{p->x[0] + i0, p->x[1] + i0, p->x[2] + i0, p->x[3] + i0}};
+    const chunk_pos prev = {{p->prev_x[0] + i0, p->prev_x[1] + i0, p->prev_x[2] + i0, p->prev_x[3] + i0}};
+    const float lm = c->lambda_m, sh = cfg->sigma_h, sp = cfg->sigma_p, si = cfg->sigma_i;
+    float fh[GENTRACK_PARTICLE_CHUNK], fp[GENTRACK_PARTICLE_CHUNK], so[GENTRACK_PARTICLE_CHUNK];
+    uint32_t s;
 
-    particle_pos(p, i, x);
-    for (k = 0; k < 4; k++)
-        px[k] = p->prev_x[k][i];
     /* eq.3 for the history term (against the track's prediction) and the
      * exploration term (against the particle's prior position) */
-    fh = c->lambda_m * gentrack_fitness_motion(x, ref, kc->d_om);
-    fp = c->lambda_m * gentrack_fitness_motion(x, px, kc->d_om);
-    if (c->lambda_s > 0.0f) {
-        const uint32_t A = c->desc_len;
-        const float *dx = &p->desc[(size_t)i * A];
-        if (tr->has_ref[t])
-            fh += c->lambda_s * gentrack_cosine(dx, &tr->ref_desc[(size_t)t * A], A);
-        fp += c->lambda_s * gentrack_cosine(dx, &p->prev_desc[(size_t)i * A], A);
+    if (norm_ok(kc->d_om)) {
+        motion_to_box(&pos, m, &c->tr->pred[t], kc->d_om, fh);
+        motion_to_each(&pos, &prev, m, kc->d_om, fp);
+    } else {
+        for (s = 0; s < m; s++)
+            fh[s] = fp[s] = 0.0f;
     }
-    /* eq.2 */
-    return cfg->sigma_h * fh + cfg->sigma_p * fp + cfg->sigma_i * social_k(c, t, x, kc);
+    for (s = 0; s < m; s++) {
+        fh[s] *= lm;
+        fp[s] *= lm;
+    }
+    if (c->lambda_s > 0.0f)
+        appearance_chunk(c, t, i0, m, fh, fp);
+    social_chunk(c, t, &pos, m, kc, so);
+    for (s = 0; s < m; s++)
+        f[s] = sh * fh[s] + sp * fp[s] + si * so[s];
 }
 
 float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
 {
     track_consts k;
+    float f;
     consts_of(c, t, &k);
-    return fitness_k(c, t, s, &k);
+    fitness_chunk(c, t, t * c->p->per_target + s, 1, &k, &f);
+    return f;
 }
 
 static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
@@ -189,67 +267,109 @@ static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
     c->tr->gbest_fit[t] = p->bfit[b];
 }
 
+/* The chunks of track t's particles: chunk_len(S, s) particles from s. */
+static uint32_t chunk_len(uint32_t S, uint32_t s)
+{
+    return S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK;
+}
+
 void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t)
 {
     const uint32_t S = c->p->per_target;
     track_consts k;
     uint32_t s;
     consts_of(c, t, &k);
-    for (s = 0; s < S; s++)
-        c->p->bfit[t * S + s] = fitness_k(c, t, s, &k);
+    for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK)
+        fitness_chunk(c, t, t * S + s, chunk_len(S, s), &k, &c->p->bfit[t * S + s]);
     update_gbest(c, t);
 }
 
-void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_rng *rng, uint32_t t)
+/* The constants of one PSO move (eq. of the constriction-factor update). */
+typedef struct move_consts {
+    float chi, c1, c2;
+} move_consts;
+
+/* One component of m particles: velocity, position and prior position;
+ * g is the global best's component, l the velocity bound, lo the floor. */
+static void move_component(float *restrict x, float *restrict vx, const float *restrict bx, float *restrict px,
+                           const float *restrict r1, const float *restrict r2, uint32_t m, const move_consts *mc,
+                           float g, float l, float lo)
 {
-    const gentrack_config *cfg = c->cfg;
+    const float chi = mc->chi, c1 = mc->c1, c2 = mc->c2;
+    uint32_t s;
+    for (s = 0; s < m; s++) {
+        const float xs = x[s];
+        float v = chi * (vx[s] + c1 * r1[s] * (bx[s] - xs) + c2 * r2[s] * (g - xs));
+        float xn;
+        v = v > l ? l : v;
+        v = v < -l ? -l : v;
+        xn = xs + v;
+        vx[s] = v;
+        px[s] = xs;
+        x[s] = xn < lo ? lo : xn;
+    }
+}
+
+/* One constriction-factor move of m particles from index i0; r holds 4m
+ * draws for the cognitive term then 4m for the social term. */
+static void move_chunk(const gentrack_pso_ctx *c, gentrack_particles *p, const float gb[4], const float lim[4],
+                       const float *r, uint32_t i0, uint32_t m)
+{
+    const move_consts mc = {c->chi, c->cfg->pso_c1, c->cfg->pso_c2};
+    uint32_t k;
+    for (k = 0; k < 4; k++)
+        move_component(p->x[k] + i0, p->vx[k] + i0, p->bx[k] + i0, p->prev_x[k] + i0, r + k * m, r + (4u + k) * m, m,
+                       &mc, gb[k], lim[k], k >= 2 ? GENTRACK_MIN_SIDE : -FLT_MAX);
+}
+
+void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
+{
     gentrack_particles *p = c->p;
     const uint32_t S = p->per_target;
     const gentrack_box *g = &c->tr->gbest[t];
     const float gb[4] = {g->u, g->v, g->w, g->h};
+    float lim[4], r[8u * GENTRACK_PARTICLE_CHUNK];
     gentrack_motion_bounds mb;
-    float lim[4];
     uint32_t s;
     int k;
 
-    gentrack_motion_bounds_of(cfg, &c->tr->box[t], &mb);
+    gentrack_motion_bounds_of(c->cfg, &c->tr->box[t], &mb);
     for (k = 0; k < 4; k++)
         lim[k] = mb.vmax[k] + mb.uv[k]; /* V_s^max per component */
-    for (s = 0; s < S; s++) {
-        const uint32_t i = t * S + s;
-        for (k = 0; k < 4; k++) {
-            const float x = p->x[k][i];
-            const float r1 = gentrack_rng_unit(rng), r2 = gentrack_rng_unit(rng);
-            float v = c->chi * (p->vx[k][i] + cfg->pso_c1 * r1 * (p->bx[k][i] - x) +
-                                cfg->pso_c2 * r2 * (gb[k] - x));
-            v = v > lim[k] ? lim[k] : (v < -lim[k] ? -lim[k] : v);
-            p->vx[k][i] = v;
-            p->prev_x[k][i] = x;
-            p->x[k][i] = x + v;
-        }
-        if (p->x[2][i] < GENTRACK_MIN_SIDE)
-            p->x[2][i] = GENTRACK_MIN_SIDE;
-        if (p->x[3][i] < GENTRACK_MIN_SIDE)
-            p->x[3][i] = GENTRACK_MIN_SIDE;
+    for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
+        const uint32_t m = chunk_len(S, s);
+        gentrack_lanes_unit(rng, r, 8u * m);
+        move_chunk(c, p, gb, lim, r, t * S + s, m);
     }
+}
+
+/* Personal bests of m particles from index i0 given their fitness f[]. */
+static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint32_t m)
+{
+    float *bfit = p->bfit + i0;
+    uint32_t s;
+    int k;
+    for (k = 0; k < 4; k++) {
+        const float *x = p->x[k] + i0;
+        float *bx = p->bx[k] + i0;
+        for (s = 0; s < m; s++)
+            bx[s] = f[s] > bfit[s] ? x[s] : bx[s];
+    }
+    for (s = 0; s < m; s++)
+        bfit[s] = f[s] > bfit[s] ? f[s] : bfit[s];
 }
 
 void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t)
 {
-    gentrack_particles *p = c->p;
-    const uint32_t S = p->per_target;
+    const uint32_t S = c->p->per_target;
+    float f[GENTRACK_PARTICLE_CHUNK];
     track_consts kc;
     uint32_t s;
-    int k;
     consts_of(c, t, &kc);
-    for (s = 0; s < S; s++) {
-        const uint32_t i = t * S + s;
-        const float f = fitness_k(c, t, s, &kc);
-        if (f > p->bfit[i]) {
-            p->bfit[i] = f;
-            for (k = 0; k < 4; k++)
-                p->bx[k][i] = p->x[k][i];
-        }
+    for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
+        const uint32_t m = chunk_len(S, s);
+        fitness_chunk(c, t, t * S + s, m, &kc, f);
+        keep_better(c->p, f, t * S + s, m);
     }
     update_gbest(c, t);
 }

@@ -50,7 +50,7 @@ void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t);
 
 /* One constriction-factor move of every particle of track t (velocity and
  * position; remembers the prior position for f^p). */
-void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_rng *rng, uint32_t t);
+void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t);
 
 /* Re-evaluates track t's particles after a move; updates personal and
  * global bests. */

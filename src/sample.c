@@ -1,5 +1,7 @@
 #include "sample.h"
 
+#include <float.h>
+
 void gentrack_motion_bounds_of(const gentrack_config *cfg, const gentrack_box *b,
                                gentrack_motion_bounds *out)
 {
@@ -23,12 +25,56 @@ void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb)
     }
 }
 
-void gentrack_sample_particles(const gentrack_config *cfg, gentrack_rng *rng, const gentrack_box *x,
+/* eq.1 bounds of one component: velocity noise scale, velocity bound,
+ * position noise scale and the floor (GENTRACK_MIN_SIDE for sizes). */
+typedef struct component_bounds {
+    float v, au, vm, ax, base, lo;
+} component_bounds;
+
+/* One component of m particles; rv and rx are the velocity and position
+ * draws in (-1, 1). The loop vectorises. */
+static void sample_component(float *restrict x, float *restrict bx, float *restrict px, float *restrict vx,
+                             const float *restrict rv, const float *restrict rx, uint32_t m, float lambda_v,
+                             const component_bounds *cb)
+{
+    const float vk = cb->v, au = cb->au, vm = cb->vm, ax = cb->ax, bk = cb->base, lo = cb->lo;
+    uint32_t s;
+    for (s = 0; s < m; s++) {
+        const float vr = vk + au * rv[s];
+        const float vc = vr > vm ? vm : vr;
+        const float vs = vc < -vm ? -vm : vc;
+        const float xr = bk + lambda_v * vs + ax * rx[s];
+        const float xs = xr < lo ? lo : xr;
+        x[s] = xs;
+        bx[s] = xs;
+        px[s] = xs;
+        vx[s] = 0.0f;
+    }
+}
+
+/* Sampling one chunk of m <= GENTRACK_PARTICLE_CHUNK particles starting at
+ * index i0; r holds 4m velocity draws then 4m position draws. */
+static void sample_chunk(const gentrack_config *cfg, const float base[4], const float v[4],
+                         const gentrack_motion_bounds *mb, const float *r, gentrack_particles *p, uint32_t i0,
+                         uint32_t m)
+{
+    const float gx = cfg->lambda_x * cfg->eps_x;
+    uint32_t k;
+    for (k = 0; k < 4; k++) {
+        /* a NaN track velocity counts as 0, as in gentrack_clamp_velocity */
+        const component_bounds cb = {v[k] == v[k] ? v[k] : 0.0f, cfg->eps_v * mb->uv[k], mb->vmax[k],
+                                     gx * mb->ux[k], base[k], k >= 2 ? GENTRACK_MIN_SIDE : -FLT_MAX};
+        sample_component(p->x[k] + i0, p->bx[k] + i0, p->prev_x[k] + i0, p->vx[k] + i0, r + k * m,
+                         r + (4u + k) * m, m, cfg->lambda_v, &cb);
+    }
+}
+
+void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
                                const float v[4], gentrack_particles *p, uint32_t t, float spread)
 {
     const uint32_t S = p->per_target;
     const float base[4] = {x->u, x->v, x->w, x->h};
-    const float gx = cfg->lambda_x * cfg->eps_x;
+    float r[8u * GENTRACK_PARTICLE_CHUNK];
     gentrack_motion_bounds mb;
     uint32_t s;
     int k;
@@ -38,20 +84,9 @@ void gentrack_sample_particles(const gentrack_config *cfg, gentrack_rng *rng, co
         mb.ux[k] *= spread;
         mb.uv[k] *= spread;
     }
-    for (s = 0; s < S; s++) {
-        const uint32_t i = t * S + s;
-        float vs[4];
-        for (k = 0; k < 4; k++)
-            vs[k] = v[k] + cfg->eps_v * gentrack_rng_symmetric(rng, mb.uv[k]);
-        gentrack_clamp_velocity(vs, &mb);
-        for (k = 0; k < 4; k++) {
-            float xs = base[k] + cfg->lambda_v * vs[k] + gx * gentrack_rng_symmetric(rng, mb.ux[k]);
-            if (k >= 2 && xs < GENTRACK_MIN_SIDE)
-                xs = GENTRACK_MIN_SIDE;
-            p->x[k][i] = xs;
-            p->bx[k][i] = xs;
-            p->prev_x[k][i] = xs;
-            p->vx[k][i] = 0.0f;
-        }
+    for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
+        const uint32_t m = S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK;
+        gentrack_lanes_symmetric(rng, r, 8u * m);
+        sample_chunk(cfg, base, v, &mb, r, p, t * S + s, m);
     }
 }

@@ -9,6 +9,10 @@
 /* Smallest box side a particle or weak track may shrink to, pixels. */
 #define GENTRACK_MIN_SIDE 1.0f
 
+/* Particles are processed in chunks of this many (the default S): the random
+ * draws and per-particle terms of one chunk live on the stack. */
+#define GENTRACK_PARTICLE_CHUNK 16u
+
 /* Per-component bounds derived from a box's size: U_X^max, U_V^max, V^max. */
 typedef struct gentrack_motion_bounds {
     float ux[4];    /* U_X^max = umax_x * (w, h, w, h) */
@@ -30,8 +34,11 @@ void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb);
  * so the particles of a coasting track cover its growing uncertainty).
  * Sizes are kept >= GENTRACK_MIN_SIDE. PSO velocities start at 0 and the
  * personal bests at the sampled positions (their fitness is set by pso.c).
+ * U_V and U_X are draws of gentrack_lanes_symmetric scaled by their bounds
+ * (|U| <= U^max: the product may round onto the bound). Constant time per
+ * particle; eight lane draws per particle.
  */
-void gentrack_sample_particles(const gentrack_config *cfg, gentrack_rng *rng, const gentrack_box *x,
+void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
                                const float v[4], gentrack_particles *p, uint32_t t, float spread);
 
 #endif

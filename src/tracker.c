@@ -154,7 +154,7 @@ size_t gentrack_mem_size(const gentrack_config *cfg)
 
 static void tracker_clear_state(gentrack_tracker *trk)
 {
-    gentrack_rng_seed(&trk->rng, trk->cfg.seed, 0);
+    gentrack_lanes_seed(&trk->rng, trk->cfg.seed, 0);
     gentrack_grid_clear(&trk->grid);
     trk->tracks.n = 0;
     trk->dets.n = 0;
@@ -282,6 +282,17 @@ gentrack_status gentrack_get_diagnostics(const gentrack_tracker *trk, gentrack_d
     return GENTRACK_OK;
 }
 
+gentrack_status gentrack_set_clock(gentrack_tracker *trk, gentrack_clock_fn fn, void *user)
+{
+    if (!trk)
+        return GENTRACK_ERR_NULL;
+    if (trk->magic != GENTRACK_MAGIC)
+        return GENTRACK_ERR_CORRUPT;
+    trk->clock = fn;
+    trk->clock_user = fn ? user : NULL;
+    return GENTRACK_OK;
+}
+
 gentrack_status gentrack_set_appearance(gentrack_tracker *trk, gentrack_describe_fn fn, void *user)
 {
     if (!trk)
@@ -359,7 +370,7 @@ static void predict(gentrack_tracker *trk)
 
 /* Stages 1-2: sampling (eq.1) and PSO (eq.2-4) for every live track.
  * Returns 0 when appearance was asked for and the callback failed. */
-static int refine_particles(gentrack_tracker *trk, int appearance, gentrack_counters *ctr)
+static int refine_particles(gentrack_tracker *trk, int appearance, gentrack_counters *ctr, gentrack_stopwatch *sw)
 {
     const gentrack_config *cfg = &trk->cfg;
     gentrack_tracks *tr = &trk->tracks;
@@ -377,6 +388,7 @@ static int refine_particles(gentrack_tracker *trk, int appearance, gentrack_coun
         const float spread = 1.0f + cfg->coast_spread * (float)tr->unmatched[t] / cfg->frame_rate;
         gentrack_sample_particles(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], c.p, t, spread);
     }
+    gentrack_lap(sw, GENTRACK_STAGE_SAMPLE);
     if (appearance) {
         appearance = describe_particles(trk, ctr);
         if (appearance)
@@ -499,6 +511,7 @@ gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gent
     const gentrack_config *cfg;
     gentrack_counters ctr;
     gentrack_update_ctx uc;
+    gentrack_stopwatch sw;
     uint32_t n_clusters = 0;
     int det_app, pso_app, failed;
 
@@ -521,32 +534,41 @@ gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gent
     cfg = &trk->cfg;
     memset(&ctr, 0, sizeof(ctr));
     ctr.detections_in = n_dets;
+    gentrack_stopwatch_start(&sw, trk->clock, trk->clock_user, out->stage_ticks);
 
     gentrack_dets_ingest(&trk->dets, dets, n_dets, trk->det_heap, &ctr.detections_rejected,
                          &ctr.detections_dropped);
     det_app = detection_descriptors(trk, descriptors, &ctr, &failed);
     /* eq.3's f_s needs the callback for the particles */
     pso_app = trk->describe != NULL && cfg->descriptor_len > 0 && cfg->lambda_s > 0.0f && !failed;
+    gentrack_lap(&sw, GENTRACK_STAGE_INGEST);
 
     predict(trk);
     gentrack_find_neighbours(cfg, &trk->tracks);
-    if (trk->tracks.n > 0 && !refine_particles(trk, pso_app, &ctr) && pso_app && !descriptors) {
+    gentrack_lap(&sw, GENTRACK_STAGE_PREDICT);
+    if (trk->tracks.n > 0 && !refine_particles(trk, pso_app, &ctr, &sw) && pso_app && !descriptors) {
         /* the particle callback failed: the rest of the frame is motion-only */
         forget_described(&trk->dets);
         det_app = 0;
     }
+    gentrack_lap(&sw, GENTRACK_STAGE_PSO);
 
     if (cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL) {
-        gentrack_associate_global(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->assoc, &ctr);
+        gentrack_associate_global(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->assoc, &ctr, &sw);
+        gentrack_lap(&sw, GENTRACK_STAGE_COST); /* the mask work after the last component */
     } else {
         gentrack_cluster_build(cfg, &trk->grid, &trk->tracks, trk->tracks.cluster, &trk->dets, &trk->clusters,
                                &ctr);
-        gentrack_associate_clustered(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->clusters,
-                                     &trk->assoc, &ctr);
+        gentrack_lap(&sw, GENTRACK_STAGE_GRID);
+        gentrack_associate_costs(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->clusters, &trk->assoc,
+                                 &ctr);
+        gentrack_lap(&sw, GENTRACK_STAGE_COST);
+        gentrack_associate_assign(cfg, &trk->tracks, &trk->dets, &trk->clusters, &trk->assoc, &ctr);
         n_clusters = trk->clusters.n;
     }
     if (det_app && cfg->appearance_weight > 0.0f)
         gentrack_associate_leftovers(cfg, &trk->tracks, &trk->particles, &trk->dets, &ctr);
+    gentrack_lap(&sw, GENTRACK_STAGE_ASSIGN);
 
     uc.cfg = cfg;
     uc.tr = &trk->tracks;
@@ -568,5 +590,6 @@ gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gent
     out->n_clusters = n_clusters;
     out->clusters = n_clusters > 0 ? trk->clusters.out : NULL;
     out->counters = ctr;
+    gentrack_lap(&sw, GENTRACK_STAGE_UPDATE);
     return GENTRACK_OK;
 }

@@ -21,12 +21,14 @@ struct gentrack_tracker {
     size_t arena_size;          /* bytes laid out, = gentrack_mem_size(&cfg) */
     const void *arena;          /* the caller's buffer; the tracker starts there */
     gentrack_config cfg;
-    gentrack_rng rng;
+    gentrack_lanes rng;
     uint32_t next_id;           /* ids start at 1 and are never reused */
     uint32_t frames;            /* steps since init or reset */
     uint32_t last_frame;
     gentrack_describe_fn describe;
     void *describe_user;
+    gentrack_clock_fn clock;        /* per-stage times (NULL: none) */
+    void *clock_user;
 
     gentrack_tracks tracks;
     gentrack_particles particles;

@@ -412,7 +412,7 @@ static void run_global(gentrack_tracker *st, int32_t *out, gentrack_counters *ct
 {
     uint32_t t;
     memset(ctr, 0, sizeof(*ctr));
-    gentrack_associate_global(&st->cfg, &st->tracks, &st->particles, &st->dets, &st->assoc, ctr);
+    gentrack_associate_global(&st->cfg, &st->tracks, &st->particles, &st->dets, &st->assoc, ctr, NULL);
     for (t = 0; t < st->tracks.n; t++)
         out[t] = st->tracks.det[t];
 }

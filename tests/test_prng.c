@@ -1,4 +1,4 @@
-/* PCG32: the reference test vector, determinism, streams, unbiased bounded
+/* PCG32 and the lane generator: the reference test vectors, determinism, streams, unbiased bounded
  * integers, and the float mappings with their edge cases. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -377,6 +377,104 @@ static void test_null(void **state)
     assert_feq(gentrack_rng_symmetric(NULL, NAN), 0.0f);
 }
 
+/* ---- the lane generator ----------------------------------------------------- */
+
+/* xoshiro128+ as published (Blackman & Vigna, xoshiro128plus.c), one lane. */
+static uint32_t ref_xoshiro128p(uint32_t s[4])
+{
+    const uint32_t result = s[0] + s[3], t = s[1] << 9;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = (s[3] << 11) | (s[3] >> 21);
+    return result;
+}
+
+/* Every lane follows the published algorithm from its seeded state, and the
+ * floats are the documented maps of its top 24 bits, whatever the build
+ * (SIMD or not). n = 37 covers whole steps and a discarded partial one. */
+static void test_lanes_reference(void **state)
+{
+    gentrack_lanes l, copy;
+    uint32_t ref[GENTRACK_RNG_LANES][4], j, k, i;
+    float u[37], v[37];
+    (void)state;
+    gentrack_lanes_seed(&l, 2026u, 5u);
+    copy = l;
+    for (j = 0; j < GENTRACK_RNG_LANES; j++)
+        for (k = 0; k < 4; k++)
+            ref[j][k] = l.s[k][j];
+    gentrack_lanes_unit(&l, u, 37);
+    gentrack_lanes_symmetric(&l, v, 37);
+    /* unit: steps 0..4 (the last one's lanes 5..7 discarded) */
+    for (i = 0; i < 5u * GENTRACK_RNG_LANES; i++) {
+        const uint32_t x = ref_xoshiro128p(ref[i % GENTRACK_RNG_LANES]) >> 8;
+        if (i < 37)
+            assert_feq(u[i], (float)x * 0x1p-24f);
+    }
+    for (i = 0; i < 5u * GENTRACK_RNG_LANES; i++) {
+        const int32_t x = (int32_t)(ref_xoshiro128p(ref[i % GENTRACK_RNG_LANES]) >> 8);
+        if (i < 37)
+            assert_feq(v[i], (float)(2 * x - 0xFFFFFF) * 0x1p-24f);
+    }
+    for (j = 0; j < GENTRACK_RNG_LANES; j++)
+        for (k = 0; k < 4; k++)
+            assert_int_equal(l.s[k][j], ref[j][k]);
+    /* the same seed gives the same draws; another seed or stream does not */
+    gentrack_lanes_unit(&copy, v, 37);
+    assert_memory_equal(u, v, sizeof(u));
+    gentrack_lanes_seed(&copy, 2026u, 6u);
+    gentrack_lanes_unit(&copy, v, 37);
+    assert_true(memcmp(u, v, sizeof(u)) != 0);
+}
+
+/* Range, the odd-multiple grid and symmetry of the maps over many draws;
+ * the lanes are never all zero after seeding. */
+static void test_lanes_ranges(void **state)
+{
+    gentrack_lanes l;
+    static float u[4096], v[4096];
+    double su = 0.0, sv = 0.0;
+    uint32_t i, j, k, seed;
+    (void)state;
+    for (seed = 0; seed < 64; seed++) {
+        gentrack_lanes_seed(&l, seed, seed * 3u);
+        for (j = 0; j < GENTRACK_RNG_LANES; j++) {
+            uint32_t any = 0;
+            for (k = 0; k < 4; k++)
+                any |= l.s[k][j];
+            assert_true(any != 0);
+        }
+    }
+    gentrack_lanes_seed(&l, 1u, 0u);
+    gentrack_lanes_unit(&l, u, 4096);
+    gentrack_lanes_symmetric(&l, v, 4096);
+    for (i = 0; i < 4096; i++) {
+        const float odd = v[i] * 0x1p24f;
+        assert_true(u[i] >= 0.0f && u[i] < 1.0f);
+        assert_feq(u[i] * 0x1p24f, floorf(u[i] * 0x1p24f));
+        assert_true(v[i] > -1.0f && v[i] < 1.0f);
+        assert_feq(odd, floorf(odd));
+        assert_true(fmodf(fabsf(odd), 2.0f) == 1.0f);
+        su += u[i];
+        sv += v[i];
+    }
+    /* means of 4096 uniform draws: within 5 standard errors */
+    assert_true(fabs(su / 4096.0 - 0.5) < 5.0 * 0.2887 / 64.0);
+    assert_true(fabs(sv / 4096.0) < 5.0 * 0.5774 / 64.0);
+    /* n = 0 draws nothing; NULL is ignored */
+    {
+        gentrack_lanes before = l;
+        gentrack_lanes_unit(&l, u, 0);
+        assert_memory_equal(&before, &l, sizeof(l));
+        gentrack_lanes_seed(NULL, 1u, 1u);
+        gentrack_lanes_unit(NULL, u, 8);
+        gentrack_lanes_symmetric(NULL, u, 8);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -390,6 +488,8 @@ int main(void)
         cmocka_unit_test(test_uniform_never_hi),
         cmocka_unit_test(test_symmetric),
         cmocka_unit_test(test_null),
+        cmocka_unit_test(test_lanes_reference),
+        cmocka_unit_test(test_lanes_ranges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -521,8 +521,8 @@ static void test_sample_bounds_many_seeds(void **state)
             hi[k] = cfg->lambda_v * clamp_ref(V[k] + cfg->eps_v * uv, vm) + sx + 1e-3;
         }
         for (seed = 0; seed < 300; seed++) {
-            gentrack_rng rng;
-            gentrack_rng_seed(&rng, 1000u + seed, 7u);
+            gentrack_lanes rng;
+            gentrack_lanes_seed(&rng, 1000u + seed, 7u);
             /* sentinel in track 0's slots: sampling track 1 must not touch
              * them; stale PSO state in track 1's */
             for (s = 0; s < FX_S; s++) {
@@ -572,8 +572,8 @@ static void test_sample_velocity_bounds(void **state)
     cfg->eps_x = 0.0f;
     cfg->eps_v = 0.1f;
     for (seed = 0; seed < 300; seed++) {
-        gentrack_rng rng;
-        gentrack_rng_seed(&rng, 77u * seed + 5u, 1u);
+        gentrack_lanes rng;
+        gentrack_lanes_seed(&rng, 77u * seed + 5u, 1u);
         gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 1.0f);
         for (s = 0; s < FX_S; s++) {
             const float base[4] = {X.u, X.v, X.w, X.h};
@@ -610,8 +610,8 @@ static void test_sample_state_bounds(void **state)
     cfg->eps_x = 0.3f;
     cfg->eps_v = 0.0f;
     for (seed = 0; seed < 300; seed++) {
-        gentrack_rng rng;
-        gentrack_rng_seed(&rng, 0xabcdefu + seed, 3u);
+        gentrack_lanes rng;
+        gentrack_lanes_seed(&rng, 0xabcdefu + seed, 3u);
         gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 1.0f);
         for (s = 0; s < FX_S; s++) {
             const float base[4] = {X.u, X.v, X.w, X.h};
@@ -634,13 +634,13 @@ static void test_sample_zero_exploration(void **state)
     gentrack_config *cfg = &f->cfg;
     const gentrack_box X = box(320.0f, 240.0f, 40.0f, 80.0f);
     const float V[4] = {100.0f, -100.0f, 0.5f, NAN};
-    gentrack_rng rng;
+    gentrack_lanes rng;
     uint32_t s;
     cfg->eps_x = 0.0f;
     cfg->eps_v = 0.0f;
     cfg->lambda_x = 0.5f;
     cfg->lambda_v = 0.5f;
-    gentrack_rng_seed(&rng, 42u, 0u);
+    gentrack_lanes_seed(&rng, 42u, 0u);
     gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 2, 1.0f);
     /* V^max = 0.25 * (40, 80, 40, 80): clamp(V) = (10, -20, 0.5, 0) */
     for (s = 0; s < FX_S; s++) {
@@ -663,8 +663,8 @@ static void test_sample_min_side(void **state)
     cfg->eps_x = 1.0f;
     cfg->eps_v = 1.0f;
     for (seed = 0; seed < 100; seed++) {
-        gentrack_rng rng;
-        gentrack_rng_seed(&rng, seed, 9u);
+        gentrack_lanes rng;
+        gentrack_lanes_seed(&rng, seed, 9u);
         gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 1.0f);
         for (s = 0; s < FX_S; s++) {
             assert_true(f->p.x[2][s] >= GENTRACK_MIN_SIDE);
@@ -683,21 +683,21 @@ static void test_sample_deterministic(void **state)
     const gentrack_box X = box(320.0f, 240.0f, 40.0f, 80.0f);
     const float V[4] = {1.0f, 2.0f, 0.0f, 0.0f};
     float first[4][FX_S];
-    gentrack_rng r1, r2, r3;
+    gentrack_lanes r1, r2, r3;
     int k, differs = 0;
     cfg->eps_x = 0.2f;
     cfg->eps_v = 0.1f;
-    gentrack_rng_seed(&r1, 2024u, 0u);
+    gentrack_lanes_seed(&r1, 2024u, 0u);
     gentrack_sample_particles(cfg, &r1, &X, V, &f->p, 0, 1.0f);
     for (k = 0; k < 4; k++)
         memcpy(first[k], f->p.x[k], sizeof(first[k]));
-    gentrack_rng_seed(&r2, 2024u, 0u);
+    gentrack_lanes_seed(&r2, 2024u, 0u);
     gentrack_sample_particles(cfg, &r2, &X, V, &f->p, 0, 1.0f);
     for (k = 0; k < 4; k++)
         assert_memory_equal(first[k], f->p.x[k], sizeof(first[k]));
     /* both generators advanced identically */
-    assert_int_equal(gentrack_rng_u32(&r1), gentrack_rng_u32(&r2));
-    gentrack_rng_seed(&r3, 2025u, 0u);
+    assert_memory_equal(&r1, &r2, sizeof(r1));
+    gentrack_lanes_seed(&r3, 2025u, 0u);
     gentrack_sample_particles(cfg, &r3, &X, V, &f->p, 0, 1.0f);
     for (k = 0; k < 4; k++)
         differs |= memcmp(first[k], f->p.x[k], sizeof(first[k])) != 0;
@@ -1014,14 +1014,16 @@ static void test_fitness_history_reference(void **state)
 /* One move: |PSO velocity| <= V_s^max = V^max + U_V^max per component, the
  * new position is old + velocity (sizes floored), the prior is remembered;
  * then evaluate never lowers a personal best and gbest is the best one. */
-static void test_pso_move_and_evaluate(void **state)
+/* S particles per track: 8 is one partial chunk, 20 a whole chunk of
+ * GENTRACK_PARTICLE_CHUNK (16) and a partial one. */
+#define MOVE_MAX_S 20u
+
+static void check_pso_move_and_evaluate(fixture *f, const uint32_t S)
 {
-    fixture *f = *state;
     gentrack_pso_ctx c;
-    gentrack_rng rng;
+    gentrack_lanes rng;
     uint64_t rs = 777;
-    const uint32_t S = 8;
-    float old[4][8], oldb[4][8], oldf[8];
+    float old[4][MOVE_MAX_S], oldb[4][MOVE_MAX_S], oldf[MOVE_MAX_S];
     uint32_t round, s, t;
     int k;
     f->p.per_target = S;
@@ -1029,7 +1031,7 @@ static void test_pso_move_and_evaluate(void **state)
     add_track(f, 2, box(140, 120, 20, 60), 1, GENTRACK_TRACK_STRONG);
     gentrack_find_neighbours(&f->cfg, &f->tr);
     pso_ctx_motion_only(f, &c);
-    gentrack_rng_seed(&rng, 31337u, 0u);
+    gentrack_lanes_seed(&rng, 31337u, 0u);
     for (round = 0; round < 40; round++) {
         for (t = 0; t < 2; t++) {
             const gentrack_box *X = &f->tr.box[t];
@@ -1109,13 +1111,23 @@ static void test_pso_move_and_evaluate(void **state)
     }
 }
 
+static void test_pso_move_and_evaluate(void **state)
+{
+    check_pso_move_and_evaluate(*state, 8u);
+}
+
+static void test_pso_move_and_evaluate_chunks(void **state)
+{
+    check_pso_move_and_evaluate(*state, MOVE_MAX_S);
+}
+
 /* The whole refinement of a frame: sample, init, iterate. Personal bests
  * never fall, gbest_fit never falls and always equals the best one. */
 static void test_pso_full_refinement(void **state)
 {
     fixture *f = *state;
     gentrack_pso_ctx c;
-    gentrack_rng rng;
+    gentrack_lanes rng;
     const uint32_t S = 16;
     uint32_t t, it, s;
     f->p.per_target = S;
@@ -1134,7 +1146,7 @@ static void test_pso_full_refinement(void **state)
     assert_int_equal(f->tr.n_nei[0], 1);
     assert_int_equal(f->tr.n_nei[2], 0);
     pso_ctx_motion_only(f, &c);
-    gentrack_rng_seed(&rng, 5u, 0u);
+    gentrack_lanes_seed(&rng, 5u, 0u);
     for (t = 0; t < 3; t++)
         gentrack_sample_particles(&f->cfg, &rng, &f->tr.box[t], &f->tr.vel[4 * t], &f->p, t, 1.0f);
     for (t = 0; t < 3; t++) {
@@ -2483,8 +2495,8 @@ static void test_sample_spread(void **state)
     cfg->eps_x = 0.1f;
     cfg->eps_v = 0.0f;
     for (seed = 0; seed < 100; seed++) {
-        gentrack_rng rng;
-        gentrack_rng_seed(&rng, 0x5eedu + seed, 9u);
+        gentrack_lanes rng;
+        gentrack_lanes_seed(&rng, 0x5eedu + seed, 9u);
         gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 0, 3.0f);
         for (s = 0; s < FX_S; s++) {
             const double r = fabs((double)f->p.x[0][s] - X.u);
@@ -2549,6 +2561,7 @@ int main(void)
         FX(test_fitness_eq2_motion_only),
         FX(test_fitness_history_reference),
         FX(test_pso_move_and_evaluate),
+        FX(test_pso_move_and_evaluate_chunks),
         FX(test_pso_full_refinement),
         FX(test_pair_cost_terms),
         FX(test_motion_cost_hand_and_reference),

@@ -184,7 +184,7 @@ static void test_two_trackers_independent(void **state)
     assert_int_equal(gentrack_init(&t2, &c2, m2, n2), GENTRACK_OK);
     assert_int_equal(gentrack_get_config(t1)->max_targets, 16);
     assert_int_equal(gentrack_get_config(t2)->max_targets, 24);
-    assert_true(t1->rng.state != t2->rng.state);
+    assert_true(memcmp(&t1->rng, &t2->rng, sizeof(t1->rng)) != 0);
     assert_int_equal(gentrack_check(t1), GENTRACK_OK);
     assert_int_equal(gentrack_check(t2), GENTRACK_OK);
     assert_sentinel(m1, n1);
@@ -198,13 +198,14 @@ static void test_reset_reseeds(void **state)
 {
     gentrack_config c = small_config();
     gentrack_tracker *trk;
-    gentrack_rng fresh;
+    gentrack_lanes fresh;
+    float draw;
     size_t need = gentrack_mem_size(&c);
     uint8_t *mem = arena_with_sentinel(need);
     (void)state;
     assert_int_equal(gentrack_init(&trk, &c, mem, need), GENTRACK_OK);
     fresh = trk->rng;
-    (void)gentrack_rng_u32(&trk->rng);
+    gentrack_lanes_unit(&trk->rng, &draw, 1);
     assert_true(memcmp(&fresh, &trk->rng, sizeof(fresh)) != 0);
     assert_int_equal(gentrack_reset(trk), GENTRACK_OK);
     assert_memory_equal(&fresh, &trk->rng, sizeof(fresh));
@@ -312,6 +313,107 @@ static void test_absurd_capacities(void **state)
     }
 }
 
+/* ---- per-stage clock ---------------------------------------------------- */
+
+/* A clock that advances one tick per call, counting its calls. */
+typedef struct tick_clock {
+    uint64_t now;
+    uint32_t calls;
+} tick_clock;
+
+static uint64_t tick(void *user)
+{
+    tick_clock *c = user;
+    c->calls++;
+    return c->now++;
+}
+
+/* Steps ten frames of three walkers; returns the last result. */
+static void step_walkers(gentrack_tracker *trk, uint32_t frame, gentrack_result *res)
+{
+    gentrack_detection d[3];
+    uint32_t k;
+    memset(d, 0, sizeof(d));
+    for (k = 0; k < 3; k++) {
+        d[k].x = 50.0f + 120.0f * (float)k + 2.0f * (float)frame;
+        d[k].y = 100.0f;
+        d[k].w = 30.0f;
+        d[k].h = 80.0f;
+        d[k].confidence = 0.9f;
+        d[k].class_id = 0;
+    }
+    assert_int_equal(gentrack_step(trk, d, 3, frame, res), GENTRACK_OK);
+}
+
+/* Each stage of a cluster-mode step is timed by exactly one lap, so a
+ * one-tick-per-call clock gives every stage 1 tick (sampling 0 while there
+ * are no tracks); global mode laps costs and assignment once per problem
+ * more. Without a clock nothing is read and the ticks are 0. A clock about
+ * to wrap still gives whole ticks (differences modulo 2^64). */
+static void test_stage_clock(void **state)
+{
+    const uint32_t modes[2] = {GENTRACK_ASSOC_AUTO, GENTRACK_ASSOC_GLOBAL};
+    uint32_t m;
+    (void)state;
+    assert_int_equal(gentrack_set_clock(NULL, tick, NULL), GENTRACK_ERR_NULL);
+    for (m = 0; m < 2; m++) {
+        gentrack_config c = small_config();
+        gentrack_tracker *trk;
+        gentrack_result res;
+        tick_clock clk = {UINT64_MAX - 20u, 0};
+        size_t need;
+        uint8_t *mem;
+        uint32_t f, k;
+        c.assoc_mode = modes[m];
+        need = gentrack_mem_size(&c);
+        mem = arena_with_sentinel(need);
+        assert_int_equal(gentrack_init(&trk, &c, mem, need), GENTRACK_OK);
+        step_walkers(trk, 1, &res);
+        for (k = 0; k < GENTRACK_STAGE_COUNT; k++)
+            assert_true(res.stage_ticks[k] == 0);
+        assert_int_equal(gentrack_set_clock(trk, tick, &clk), GENTRACK_OK);
+        for (f = 2; f <= 10; f++) {
+            const uint32_t before = clk.calls;
+            uint64_t sum = 0;
+            step_walkers(trk, f, &res);
+            assert_true(res.n_tracks > 0);
+            for (k = 0; k < GENTRACK_STAGE_COUNT; k++)
+                sum += res.stage_ticks[k];
+            assert_true(sum == (uint64_t)(clk.calls - before - 1u));
+            assert_true(res.stage_ticks[GENTRACK_STAGE_INGEST] == 1);
+            assert_true(res.stage_ticks[GENTRACK_STAGE_PREDICT] == 1);
+            assert_true(res.stage_ticks[GENTRACK_STAGE_SAMPLE] == 1);
+            assert_true(res.stage_ticks[GENTRACK_STAGE_PSO] == 1);
+            assert_true(res.stage_ticks[GENTRACK_STAGE_UPDATE] == 1);
+            if (modes[m] == GENTRACK_ASSOC_GLOBAL) {
+                const uint64_t p = res.counters.problems;
+                assert_true(p > 0);
+                assert_true(res.stage_ticks[GENTRACK_STAGE_GRID] == 0);
+                assert_true(res.stage_ticks[GENTRACK_STAGE_COST] == p + 1u);
+                assert_true(res.stage_ticks[GENTRACK_STAGE_ASSIGN] == p + 1u);
+                assert_int_equal(clk.calls - before, GENTRACK_STAGE_COUNT + 2u * res.counters.problems);
+            } else {
+                assert_true(res.stage_ticks[GENTRACK_STAGE_GRID] == 1);
+                assert_true(res.stage_ticks[GENTRACK_STAGE_COST] == 1);
+                assert_true(res.stage_ticks[GENTRACK_STAGE_ASSIGN] == 1);
+                assert_int_equal(clk.calls - before, GENTRACK_STAGE_COUNT + 1u);
+            }
+        }
+        /* an error return reads no clock */
+        {
+            const uint32_t before = clk.calls;
+            assert_int_equal(gentrack_step(trk, NULL, 0, 5, &res), GENTRACK_ERR_BAD_ARGUMENT);
+            assert_int_equal(clk.calls, before);
+        }
+        assert_int_equal(gentrack_set_clock(trk, NULL, &clk), GENTRACK_OK);
+        step_walkers(trk, 11, &res);
+        for (k = 0; k < GENTRACK_STAGE_COUNT; k++)
+            assert_true(res.stage_ticks[k] == 0);
+        assert_sentinel(mem, need);
+        free(mem);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -322,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_moved_arena_rejected),
         cmocka_unit_test(test_two_trackers_independent),
         cmocka_unit_test(test_reset_reseeds),
+        cmocka_unit_test(test_stage_clock),
         cmocka_unit_test(test_size_bound_and_monotone),
         cmocka_unit_test(test_static_arena),
         cmocka_unit_test(test_absurd_capacities),

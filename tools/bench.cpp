@@ -1,7 +1,15 @@
 // gentrack-bench: times the tracker alone. Detections are loaded (or
 // simulated) before the clock starts; only gentrack_step is timed. Prints one
 // machine-readable line per run:
-//   gentrack-bench seq=NAME frames=N repeat=R ms_mean=.. ms_median=.. ms_p90=.. ms_max=.. ...
+//   gentrack-bench seq=NAME frames=N repeat=R ms_mean=.. ms_median=.. ms_p90=.. ms_p99=.. ...
+// then, per stage of gentrack_step (gentrack_set_clock), one line
+//   stage=NAME ms_median=.. ms_p90=.. ms_p99=.. ms_mean=.. share=..
+// and, where Linux perf events are allowed, instructions per frame.
+#include <linux/perf_event.h>
+#include <sys/ioctl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,11 +32,64 @@ namespace {
 
 const char *kUsage =
     "usage: gentrack-bench [--seq DIR [--det FILE]] [--preset NAME] [--frames N] [--repeat R]\n"
-    "                      [--seed N] [--config FILE] [--assoc auto|clustered|region|global]\n"
+    "                      [--seed N] [--targets N] [--config FILE]\n"
+    "                      [--assoc auto|clustered|region|global] [--times FILE|-] [--no-stages]\n"
     "\n"
     "Times gentrack_step alone, detections preloaded. Without --seq it simulates a\n"
-    "scene with gentrack-sim's model (preset 'street' unless --preset), so it needs\n"
-    "no files. Prints one line of key=value pairs per run.\n";
+    "scene with gentrack-sim's model (preset 'street' unless --preset; --targets sets\n"
+    "its mean number of people), so it needs no files. Prints per run one line of\n"
+    "key=value pairs (median, p90, p99 per frame...), one line per pipeline stage\n"
+    "(from gentrack_set_clock; --no-stages runs without the clock) and\n"
+    "instructions per frame where Linux perf events are allowed\n"
+    "(instructions_per_frame=unavailable otherwise). --times writes each frame's\n"
+    "milliseconds, one per line, of the last run (- for standard output).\n";
+
+// Nanoseconds of the steady clock: the tracker's per-stage clock.
+uint64_t now_ns(void *)
+{
+    return (uint64_t)std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
+
+const char *kStageNames[GENTRACK_STAGE_COUNT] = {"ingest", "predict+neighbours", "sampling", "pso",
+                                                 "grid+labelling", "costs", "assignment", "update"};
+
+// A user-space instruction counter of this thread (perf_event_open), or -1.
+struct InstructionCounter {
+    int fd = -1;
+    InstructionCounter()
+    {
+        perf_event_attr a{};
+        a.type = PERF_TYPE_HARDWARE;
+        a.size = sizeof(a);
+        a.config = PERF_COUNT_HW_INSTRUCTIONS;
+        a.disabled = 1;
+        a.exclude_kernel = 1;
+        a.exclude_hv = 1;
+        fd = (int)syscall(SYS_perf_event_open, &a, 0, -1, -1, 0);
+    }
+    ~InstructionCounter()
+    {
+        if (fd >= 0)
+            close(fd);
+    }
+    void start() const
+    {
+        if (fd >= 0) {
+            ioctl(fd, PERF_EVENT_IOC_RESET, 0);
+            ioctl(fd, PERF_EVENT_IOC_ENABLE, 0);
+        }
+    }
+    long long stop() const
+    {
+        long long v = -1;
+        if (fd < 0)
+            return -1;
+        ioctl(fd, PERF_EVENT_IOC_DISABLE, 0);
+        if (read(fd, &v, sizeof(v)) != (ssize_t)sizeof(v))
+            return -1;
+        return v;
+    }
+};
 
 [[noreturn]] void die(const std::string &m)
 {
@@ -55,7 +116,9 @@ double pct(std::vector<double> v, double q)
 
 int main(int argc, char **argv)
 {
-    std::string seqdir, det, preset = "street", config;
+    std::string seqdir, det, preset = "street", config, times_path;
+    bool stages = true;
+    long targets = -1;
     bool have_assoc = false;
     uint32_t assoc_mode = GENTRACK_ASSOC_AUTO;
     long frames = 0, repeat = 3;
@@ -77,6 +140,9 @@ int main(int argc, char **argv)
         else if (a == "--repeat") repeat = parse_long(a, value(), 1);
         else if (a == "--seed") seed = (uint64_t)parse_long(a, value(), 0);
         else if (a == "--config") config = value();
+        else if (a == "--times") times_path = value();
+        else if (a == "--no-stages") stages = false;
+        else if (a == "--targets") targets = parse_long(a, value(), 0);
         else if (a == "--assoc") {
             const std::string m = value();
             try {
@@ -107,6 +173,8 @@ int main(int argc, char **argv)
             gtk::SimParams p = gtk::preset(preset);
             if (frames > 0)
                 p.frames = (int)frames;
+            if (targets >= 0)
+                p.targets = (int)targets;
             gtk::Scene scene(p, seed);
             for (int f = 0; f < p.frames; f++)
                 by_frame.push_back(scene.step().dets);
@@ -135,22 +203,32 @@ int main(int argc, char **argv)
         size_t n_dets = 0;
         for (const auto &f : by_frame)
             n_dets += f.size();
+        const InstructionCounter icount;
         for (long r = 0; r < repeat; r++) {
             gentrack_tracker *trk = nullptr;
             if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)
                 die(std::string("gentrack_init: ") + gentrack_strerror(st));
+            if (stages)
+                (void)gentrack_set_clock(trk, now_ns, nullptr);
             std::vector<double> ms;
+            std::vector<std::vector<double>> stage_ms(GENTRACK_STAGE_COUNT);
             ms.reserve(by_frame.size());
             uint64_t tracks = 0, costs = 0, masks = 0, clusters = 0, shared = 0, splits = 0, problems = 0;
             uint32_t largest_cluster = 0, largest_problem = 0;
+            long long instructions = 0;
             for (size_t f = 0; f < by_frame.size(); f++) {
                 gentrack_result res;
+                icount.start();
                 const auto t0 = Clock::now();
                 const gentrack_status st = gentrack_step(trk, by_frame[f].data(), (uint32_t)by_frame[f].size(),
                                                          (uint32_t)(f + 1), &res);
                 ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+                const long long ins = icount.stop();
+                instructions = ins < 0 || instructions < 0 ? -1 : instructions + ins;
                 if (st != GENTRACK_OK)
                     die("gentrack_step: " + std::string(gentrack_strerror(st)));
+                for (int k = 0; k < GENTRACK_STAGE_COUNT; k++)
+                    stage_ms[k].push_back((double)res.stage_ticks[k] * 1e-6);
                 tracks += res.n_tracks;
                 costs += res.counters.cost_evaluations;
                 masks += res.counters.mask_tests;
@@ -165,16 +243,43 @@ int main(int argc, char **argv)
             for (double x : ms)
                 sum += x;
             const double n = (double)ms.size();
+            const std::string ipf =
+                instructions < 0 ? "unavailable" : std::to_string((long long)std::llround((double)instructions / n));
             std::printf("gentrack-bench seq=%s frames=%zu run=%ld ms_mean=%.4f ms_median=%.4f ms_p90=%.4f "
-                        "ms_max=%.4f dets_per_frame=%.1f tracks_per_frame=%.1f costs_per_frame=%.1f "
+                        "ms_p99=%.4f ms_max=%.4f instructions_per_frame=%s dets_per_frame=%.1f "
+                        "tracks_per_frame=%.1f costs_per_frame=%.1f "
                         "mask_tests_per_frame=%.1f clusters_per_frame=%.1f largest_cluster=%u "
                         "shared_dets_per_frame=%.2f splits=%llu problems_per_frame=%.1f largest_problem=%u "
-                        "assoc_mode=%u arena_bytes=%zu particles=%u pso_iterations=%u\n",
-                        name.c_str(), ms.size(), r + 1, sum / n, pct(ms, 0.5), pct(ms, 0.9),
-                        *std::max_element(ms.begin(), ms.end()), (double)n_dets / n, (double)tracks / n,
-                        (double)costs / n, (double)masks / n, (double)clusters / n, largest_cluster,
-                        (double)shared / n, (unsigned long long)splits, (double)problems / n, largest_problem,
-                        cfg.assoc_mode, need, cfg.particles, cfg.pso_iterations);
+                        "assoc_mode=%u arena_bytes=%zu particles=%u pso_iterations=%u stage_clock=%s\n",
+                        name.c_str(), ms.size(), r + 1, sum / n, pct(ms, 0.5), pct(ms, 0.9), pct(ms, 0.99),
+                        *std::max_element(ms.begin(), ms.end()), ipf.c_str(), (double)n_dets / n,
+                        (double)tracks / n, (double)costs / n, (double)masks / n, (double)clusters / n,
+                        largest_cluster, (double)shared / n, (unsigned long long)splits, (double)problems / n,
+                        largest_problem, cfg.assoc_mode, need, cfg.particles, cfg.pso_iterations,
+                        stages ? "on" : "off");
+            if (stages) {
+                double total = 0;
+                std::vector<double> mean(GENTRACK_STAGE_COUNT);
+                for (int k = 0; k < GENTRACK_STAGE_COUNT; k++) {
+                    for (double x : stage_ms[k])
+                        mean[k] += x;
+                    mean[k] /= n;
+                    total += mean[k];
+                }
+                for (int k = 0; k < GENTRACK_STAGE_COUNT; k++)
+                    std::printf("stage=%s run=%ld ms_median=%.4f ms_p90=%.4f ms_p99=%.4f ms_mean=%.4f share=%.3f\n",
+                                kStageNames[k], r + 1, pct(stage_ms[k], 0.5), pct(stage_ms[k], 0.9),
+                                pct(stage_ms[k], 0.99), mean[k], total > 0 ? mean[k] / total : 0.0);
+            }
+            if (!times_path.empty() && r + 1 == repeat) {
+                FILE *fp = times_path == "-" ? stdout : std::fopen(times_path.c_str(), "w");
+                if (!fp)
+                    die("--times: cannot write " + times_path);
+                for (double x : ms)
+                    std::fprintf(fp, "%.6f\n", x);
+                if (fp != stdout && std::fclose(fp) != 0)
+                    die("--times: cannot write " + times_path);
+            }
         }
     } catch (const std::exception &e) {
         std::cerr << "gentrack-bench: " << e.what() << "\n";

@@ -369,6 +369,24 @@ typedef struct gentrack_detection {
  */
 typedef int (*gentrack_describe_fn)(void *user, const gentrack_rect *boxes, uint32_t n, float *out);
 
+/*
+ * A monotonic clock for per-stage times: returns ticks in any unit (a cycle
+ * counter such as DWT->CYCCNT on a Cortex-M, nanoseconds on a host). Called
+ * GENTRACK_STAGE_COUNT + 1 times per successful step in the cluster modes
+ * (GENTRACK_STAGE_COUNT + 2 per assignment problem in global mode, which has
+ * no grid stage), never on an error return, never re-entrant. Unsigned
+ * wrap-around between two calls is handled (differences are taken modulo
+ * 2^64), so a 32-bit counter widened to uint64_t works while one stage takes
+ * less than one wrap.
+ */
+typedef uint64_t (*gentrack_clock_fn)(void *user);
+
+/* Installs (fn != NULL) or removes (fn == NULL) the clock; without one,
+ * gentrack_step reads no clock and result.stage_ticks are 0. Constant time.
+ * GENTRACK_ERR_NULL for trk == NULL, GENTRACK_ERR_CORRUPT for a tracker
+ * that fails the magic check. */
+GENTRACK_API gentrack_status gentrack_set_clock(gentrack_tracker *trk, gentrack_clock_fn fn, void *user);
+
 /* Installs (fn != NULL) or removes (fn == NULL) the appearance callback.
  * GENTRACK_ERR_BAD_ARGUMENT when fn != NULL but the tracker was configured
  * with descriptor_len == 0. */
@@ -450,6 +468,19 @@ typedef struct gentrack_cluster {
 
 /* The result of one step. Arrays live in the tracker's arena and stay valid
  * until the next gentrack_step or gentrack_reset. */
+/* The stages of gentrack_step, for the per-stage times of gentrack_set_clock. */
+typedef enum gentrack_stage {
+    GENTRACK_STAGE_INGEST = 0,  /* detections validated and capped, their descriptors */
+    GENTRACK_STAGE_PREDICT,     /* constant-velocity prediction, neighbour search (eq.4's Psi) */
+    GENTRACK_STAGE_SAMPLE,      /* particle sampling (eq.1) */
+    GENTRACK_STAGE_PSO,         /* PSO moves and fitness (eq.2-4), particle descriptors */
+    GENTRACK_STAGE_GRID,        /* occupancy grid, labelling, clusters (eq.11; cluster modes) */
+    GENTRACK_STAGE_COST,        /* eq.12 mask, eq.5-6 costs, shared detections */
+    GENTRACK_STAGE_ASSIGN,      /* assignment per cluster or component, leftover matches */
+    GENTRACK_STAGE_UPDATE,      /* eq.7-10 updates, velocities, births, removals, the result */
+    GENTRACK_STAGE_COUNT
+} gentrack_stage;
+
 typedef struct gentrack_result {
     uint32_t frame;
     uint32_t n_tracks;              /* every live track, reported or not */
@@ -459,6 +490,10 @@ typedef struct gentrack_result {
     uint32_t n_clusters;            /* 0 in global mode */
     const gentrack_cluster *clusters;
     gentrack_counters counters;
+    /* ticks of the clock set by gentrack_set_clock spent in each stage of
+     * this step (all 0 without a clock); they add up to the whole step but
+     * for the few calls that read the clock */
+    uint64_t stage_ticks[GENTRACK_STAGE_COUNT];
 } gentrack_result;
 
 /*
