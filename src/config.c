@@ -17,13 +17,13 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->max_detections = 512;
     cfg->particles = 16;
     cfg->pso_iterations = 3;
-    cfg->history_len = 16;
+    cfg->history_len = 8; /* = regression_window: the regression reads no more */
     cfg->regression_window = 8;
     cfg->descriptor_len = 0;
     cfg->image_width = 1920;
     cfg->image_height = 1080;
     cfg->grid_cell = 8;
-    cfg->solver_capacity = 128;
+    cfg->solver_capacity = 0; /* follows max_targets: gentrack_solver_side() */
     cfg->max_age = 30;
     cfg->confirm_hits = 2;
     cfg->assoc_mode = GENTRACK_ASSOC_AUTO;
@@ -152,14 +152,14 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
     rows = (cfg->image_height + cfg->grid_cell - 1) / cfg->grid_cell;
     if (gentrack_grid_label_capacity(cols, rows) > GENTRACK_GRID_LABEL_LIMIT)
         return GENTRACK_ERR_CFG_GRID_CELL;
-    if (!in_range_u32(cfg->solver_capacity, 1, GENTRACK_SOLVER_LIMIT))
+    if (cfg->solver_capacity > GENTRACK_SOLVER_LIMIT)
         return GENTRACK_ERR_CFG_SOLVER_CAPACITY;
     if (!in_range_u32(cfg->max_age, 1, GENTRACK_MAX_AGE_LIMIT))
         return GENTRACK_ERR_CFG_MAX_AGE;
     if (!in_range_u32(cfg->confirm_hits, 1, cfg->max_age))
         return GENTRACK_ERR_CFG_CONFIRM_HITS;
     if (cfg->assoc_mode > GENTRACK_ASSOC_AUTO || !in_range_u32(cfg->region_cols, 1, 16) ||
-        !in_range_u32(cfg->region_rows, 1, 16) || cfg->shared_top_n > cfg->solver_capacity)
+        !in_range_u32(cfg->region_rows, 1, 16) || cfg->shared_top_n > gentrack_solver_side(cfg))
         return GENTRACK_ERR_CFG_ASSOC_MODE;
 
     if (!in_range_f(cfg->frame_rate, GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX))
@@ -214,4 +214,11 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
             return GENTRACK_ERR_CFG_ENTRANCES;
     }
     return GENTRACK_OK;
+}
+
+uint32_t gentrack_solver_side(const gentrack_config *cfg)
+{
+    if (cfg->solver_capacity != 0)
+        return cfg->solver_capacity;
+    return cfg->max_targets < GENTRACK_SOLVER_AUTO_MAX ? cfg->max_targets : GENTRACK_SOLVER_AUTO_MAX;
 }

@@ -38,7 +38,7 @@ const char *gentrack_strerror(gentrack_status status)
     case GENTRACK_ERR_CFG_GRID_CELL:
         return "config: grid_cell must be in [1, image size] and the grid within GENTRACK_GRID_LABEL_LIMIT labels";
     case GENTRACK_ERR_CFG_SOLVER_CAPACITY:
-        return "config: solver_capacity must be in [1, GENTRACK_SOLVER_LIMIT]";
+        return "config: solver_capacity must be 0 (follow max_targets) or at most GENTRACK_SOLVER_LIMIT";
     case GENTRACK_ERR_CFG_MAX_AGE: return "config: max_age must be in [1, GENTRACK_MAX_AGE_LIMIT]";
     case GENTRACK_ERR_CFG_CONFIRM_HITS: return "config: confirm_hits must be in [1, max_age]";
     case GENTRACK_ERR_CFG_MAX_COAST: return "config: max_coast_s must be in (0, GENTRACK_MAX_COAST_S_LIMIT] seconds";

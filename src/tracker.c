@@ -30,7 +30,7 @@ static uint32_t event_capacity(const gentrack_config *cfg)
 static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentrack_tracker *trk)
 {
     const size_t T = cfg->max_targets, D = cfg->max_detections, S = cfg->particles;
-    const size_t H = cfg->history_len, A = cfg->descriptor_len, K = cfg->solver_capacity;
+    const size_t H = cfg->history_len, A = cfg->descriptor_len, K = gentrack_solver_side(cfg);
     const size_t TS = T * S; /* limits keep this far from overflow */
     gentrack_tracks *tr = &trk->tracks;
     gentrack_particles *p = &trk->particles;

@@ -81,7 +81,6 @@ static void test_capacities(void **state)
     EXPECT(grid_cell, 0, GENTRACK_ERR_CFG_GRID_CELL);
     EXPECT(grid_cell, 1081, GENTRACK_ERR_CFG_GRID_CELL); /* larger than the image */
     EXPECT(grid_cell, 1, GENTRACK_ERR_CFG_GRID_CELL);    /* 1920x1080 cells: too many labels */
-    EXPECT(solver_capacity, 0, GENTRACK_ERR_CFG_SOLVER_CAPACITY);
     EXPECT(solver_capacity, GENTRACK_SOLVER_LIMIT + 1, GENTRACK_ERR_CFG_SOLVER_CAPACITY);
     EXPECT(max_age, 0, GENTRACK_ERR_CFG_MAX_AGE);
     EXPECT(max_age, GENTRACK_MAX_AGE_LIMIT + 1, GENTRACK_ERR_CFG_MAX_AGE);
@@ -90,7 +89,42 @@ static void test_capacities(void **state)
     EXPECT(assoc_mode, 4, GENTRACK_ERR_CFG_ASSOC_MODE);
     EXPECT(region_cols, 0, GENTRACK_ERR_CFG_ASSOC_MODE);
     EXPECT(region_rows, 17, GENTRACK_ERR_CFG_ASSOC_MODE);
-    EXPECT(shared_top_n, 129, GENTRACK_ERR_CFG_ASSOC_MODE); /* > solver_capacity 128 */
+    EXPECT(shared_top_n, 129, GENTRACK_ERR_CFG_ASSOC_MODE); /* > solver side 128 */
+}
+
+/* solver_capacity 0 (the default) follows max_targets up to
+ * GENTRACK_SOLVER_AUTO_MAX; a set value is kept; shared_top_n is checked
+ * against the side in use. */
+static void test_solver_side(void **state)
+{
+    gentrack_config c;
+    (void)state;
+    gentrack_config_default(&c);
+    assert_int_equal(c.solver_capacity, 0);
+    assert_int_equal(gentrack_solver_side(&c), GENTRACK_SOLVER_AUTO_MAX); /* 256 targets */
+    c.max_targets = 32;
+    assert_int_equal(gentrack_solver_side(&c), 32);
+    c.max_targets = GENTRACK_SOLVER_AUTO_MAX;
+    assert_int_equal(gentrack_solver_side(&c), GENTRACK_SOLVER_AUTO_MAX);
+    c.max_targets = 1;
+    assert_int_equal(gentrack_solver_side(&c), 1);
+    c.max_targets = 32;
+    c.shared_top_n = 33;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_ASSOC_MODE);
+    c.shared_top_n = 32;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    c.solver_capacity = 200;
+    assert_int_equal(gentrack_solver_side(&c), 200);
+    c.shared_top_n = 33;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    /* a smaller solver is a smaller arena */
+    c.solver_capacity = 0;
+    c.shared_top_n = 0;
+    {
+        const size_t auto_size = gentrack_mem_size(&c);
+        c.solver_capacity = 128;
+        assert_true(auto_size > 0 && auto_size < gentrack_mem_size(&c));
+    }
 }
 
 /* Time and motion fields: every bad value gets its own code. */
@@ -232,6 +266,7 @@ static void test_version(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_solver_side),
         cmocka_unit_test(test_defaults_valid),   cmocka_unit_test(test_defaults_sum_to_one),
         cmocka_unit_test(test_capacities),       cmocka_unit_test(test_weights),
         cmocka_unit_test(test_time_and_motion),

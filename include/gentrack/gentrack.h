@@ -67,7 +67,7 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_DESCRIPTOR,    /* descriptor_len > GENTRACK_DESCRIPTOR_LIMIT */
     GENTRACK_ERR_CFG_IMAGE_SIZE,    /* image_width/height not in [1, GENTRACK_IMAGE_LIMIT] */
     GENTRACK_ERR_CFG_GRID_CELL,     /* grid_cell is 0, larger than the image, or makes the grid too large */
-    GENTRACK_ERR_CFG_SOLVER_CAPACITY,/* solver_capacity not in [1, GENTRACK_SOLVER_LIMIT] */
+    GENTRACK_ERR_CFG_SOLVER_CAPACITY,/* solver_capacity > GENTRACK_SOLVER_LIMIT */
     GENTRACK_ERR_CFG_MAX_AGE,       /* max_age not in [1, GENTRACK_MAX_AGE_LIMIT] */
     GENTRACK_ERR_CFG_CONFIRM_HITS,  /* confirm_hits not in [1, max_age] */
     GENTRACK_ERR_CFG_MAX_COAST,     /* max_coast_s not in (0, GENTRACK_MAX_COAST_S_LIMIT] */
@@ -173,7 +173,9 @@ typedef struct gentrack_config {
     uint32_t image_width;       /* largest image the tracker sees (I_w), pixels */
     uint32_t image_height;      /* (I_h) */
     uint32_t grid_cell;         /* occupancy grid cell size g_x = g_y, pixels (eq.11) */
-    uint32_t solver_capacity;   /* largest tracks-or-detections side of one assignment problem */
+    uint32_t solver_capacity;   /* largest tracks-or-detections side of one assignment problem
+                                   (K); 0, the default: min(max_targets, GENTRACK_SOLVER_AUTO_MAX),
+                                   see gentrack_solver_side() */
     uint32_t max_age;           /* maximum age (d_max, eq.7 and eq.10), frames */
     uint32_t confirm_hits;      /* matches before a track is reported (tentative stage) */
     uint32_t assoc_mode;        /* gentrack_assoc_mode (section 2.2) */
@@ -273,6 +275,14 @@ GENTRACK_API gentrack_status gentrack_config_validate(const gentrack_config *cfg
 /* Required alignment of the arena passed to gentrack_init(). */
 #define GENTRACK_ARENA_ALIGN 8u
 
+/* The assignment solver's side K in the cluster modes: solver_capacity, or,
+ * when it is 0 (the default), min(max_targets, GENTRACK_SOLVER_AUTO_MAX), so
+ * a small tracker gets a small solver. A cluster with more tracks is split
+ * spatially; one with more detections keeps the K nearest. Constant time;
+ * cfg must not be NULL. */
+#define GENTRACK_SOLVER_AUTO_MAX 128u
+GENTRACK_API uint32_t gentrack_solver_side(const gentrack_config *cfg);
+
 /* Arena bytes for cfg, computed by the same routine that lays the tracker out.
  * Returns 0 when cfg is NULL or invalid (gentrack_config_validate() says why). */
 GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
@@ -285,8 +295,10 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
  *   static uint64_t arena[GENTRACK_MEM_SIZE_BOUND(32, 64, 16, 16, 0, 640, 480, 8, 64) / 8];
  *
  * T max_targets, D max_detections, S particles, H history_len, A descriptor_len,
- * W, HI image size, C grid_cell, K solver_capacity, or max(T, D) for
- * GENTRACK_ASSOC_GLOBAL (whose one problem takes every track and detection).
+ * W, HI image size, C grid_cell, K the solver side gentrack_solver_side()
+ * gives (solver_capacity, or min(T, GENTRACK_SOLVER_AUTO_MAX) when it is 0),
+ * or max(T, D) for GENTRACK_ASSOC_GLOBAL (whose one problem takes every track
+ * and detection).
  * The bound holds in every
  * build type (it includes debug guard bytes) and is checked by the tests
  * against gentrack_mem_size() on many configurations.
