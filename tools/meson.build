@@ -37,6 +37,9 @@ gentrack_sim = executable('gentrack-sim', 'sim.cpp',
 gentrack_bench = executable('gentrack-bench', 'bench.cpp',
   dependencies : tools_common_dep, cpp_args : tool_cpp_args,
   override_options : tool_opts, install : true)
-install_data('gentrack-eval', 'gentrack-compare', 'gentrack-derive', install_dir : get_option('bindir'), install_mode : 'rwxr-xr-x')
+install_data('gentrack-eval', 'gentrack-compare', 'gentrack-derive', 'gentrack-bench-peers', install_dir : get_option('bindir'), install_mode : 'rwxr-xr-x')
+# the scripts read their pinned requirements from beside themselves
+install_data('eval_requirements.txt', 'compare_requirements.txt', 'bench_peers_requirements.txt',
+  install_dir : get_option('bindir'), install_mode : 'rw-r--r--')
 gentrack_eval = files('gentrack-eval')
 hog_bench = executable('gentrack-hog-bench', 'hog_bench.cpp', dependencies : tools_common_dep, cpp_args : tool_cpp_args, override_options : tool_opts)

@@ -10,3 +10,4 @@ test('modes-mot17', find_program('test_modes_mot17.sh'), args : [meson.project_b
 test('demo-input', find_program('test_demo_input.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'opencv'], timeout : 300)
 test('compare', find_program('test_compare.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_bench], suite : ['tools', 'scripts'], timeout : 900)
 test('derive', find_program('test_derive.sh'), suite : ['tools', 'scripts'])
+test('bench-peers', find_program('test_bench_peers.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_bench, gentrack_sim], suite : ['tools', 'scripts'], timeout : 600)

@@ -1,0 +1,60 @@
+#!/bin/sh
+# Tests tools/gentrack-bench-peers (gentrack against trackforge, timed in one run)
+# on a short simulated robot scene (no data files needed):
+#   - it exits 0 and prints one row for gentrack and one per trackforge tracker,
+#     each with positive median <= p90 <= p99 times, and a gentrack/peer ratio;
+#   - the summary line of gentrack-bench is passed through;
+#   - arguments after -- reach gentrack-bench (--assoc global shows as assoc_mode=0);
+#   - an unknown peer and --rounds 0 are refused with exit 2, naming the problem.
+#
+# usage: test_bench_peers.sh BUILD_TOOLS_DIR   (the folder holding gentrack-bench)
+# Environment: GENTRACK_BENCH_VENV passed through (default ~/.cache/gentrack/bench-venv;
+# the first run creates it: pip install trackforge and numpy).
+# Exit: 0 passed, 1 failure, 77 skipped (no python3 or no venv module).
+set -u
+here=$(CDPATH= cd -- "$(dirname -- "$0")" && pwd) || exit 1
+repo=$(CDPATH= cd -- "$here/../.." && pwd) || exit 1
+SCRIPT=$repo/tools/gentrack-bench-peers
+[ $# -ge 1 ] || { echo "usage: $0 BUILD_TOOLS_DIR" >&2; exit 1; }
+BENCH=$1/gentrack-bench
+if ! command -v python3 >/dev/null 2>&1 || ! python3 -c 'import venv, ensurepip' 2>/dev/null; then
+    echo "SKIP: python3 with venv/ensurepip not found"
+    exit 77
+fi
+pass=0 fail=0
+ok() { pass=$((pass + 1)); echo "ok: $*"; }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+tmp=$(mktemp -d) || exit 1
+trap 'rm -rf "$tmp"' EXIT
+
+python3 "$SCRIPT" --preset robot --frames 60 --rounds 2 --bench "$BENCH" -- --assoc global \
+    >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [ $rc -ne 0 ]; then
+    bad "run exited $rc"; cat "$tmp/err"
+else
+    ok "run exits 0"
+    rows=$(grep -cE '^(gentrack|trackforge (SORT|BYTETRACK|OCSORT)) ' "$tmp/out")
+    [ "$rows" -eq 4 ] && ok "four tracker rows" || { bad "rows: $rows"; cat "$tmp/out"; }
+    if awk '/^(gentrack|trackforge) / { n = ($1 == "gentrack") ? 2 : 3;
+              m = $n; p = $(n + 1); q = $(n + 2);
+              if (!(m > 0 && m <= p && p <= q)) bad = 1;
+              if ($1 == "trackforge" && $(n + 3) !~ /^[0-9.]+x$/) bad = 1 }
+            END { exit bad }' "$tmp/out"; then
+        ok "median <= p90 <= p99, ratios printed"
+    else
+        bad "times or ratios malformed"; cat "$tmp/out"
+    fi
+    grep -q '^gentrack-bench .*assoc_mode=0 ' "$tmp/out" && ok "arguments after -- reach gentrack-bench" \
+        || { bad "no assoc_mode=0 summary"; cat "$tmp/out"; }
+fi
+
+python3 "$SCRIPT" --preset robot --peers FOO --bench "$BENCH" >/dev/null 2>"$tmp/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "unknown peer 'FOO'" "$tmp/err" && ok "unknown peer refused" || bad "unknown peer (rc $rc)"
+python3 "$SCRIPT" --preset robot --rounds 0 --bench "$BENCH" >/dev/null 2>"$tmp/err"
+rc=$?
+[ $rc -eq 2 ] && grep -q "rounds" "$tmp/err" && ok "--rounds 0 refused" || bad "--rounds 0 (rc $rc)"
+
+echo "bench-peers: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
