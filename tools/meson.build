@@ -43,3 +43,4 @@ install_data('eval_requirements.txt', 'compare_requirements.txt', 'bench_peers_r
   install_dir : get_option('bindir'), install_mode : 'rw-r--r--')
 gentrack_eval = files('gentrack-eval')
 hog_bench = executable('gentrack-hog-bench', 'hog_bench.cpp', dependencies : tools_common_dep, cpp_args : tool_cpp_args, override_options : tool_opts)
+grid_bench = executable('gentrack-grid-bench', 'grid_bench.cpp', dependencies : [gentrack_internal_dep, opencv_dep], cpp_args : tool_cpp_args, override_options : tool_opts)
