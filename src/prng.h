@@ -1,6 +1,8 @@
-/* Per-tracker PRNG: PCG32 (O'Neill, "PCG: A Family of Simple Fast
- * Space-Efficient Statistically Good Algorithms", XSH-RR 64/32). The state
- * lives in the tracker, so trackers never share a sequence. */
+/* PRNGs: PCG32 (O'Neill, "PCG: A Family of Simple Fast Space-Efficient
+ * Statistically Good Algorithms", XSH-RR 64/32) for one-off draws and for
+ * seeding, and the lane generator (gentrack_lanes, below) whose state lives
+ * in the tracker and feeds the particle stages, so trackers never share a
+ * sequence. */
 #ifndef GENTRACK_PRNG_H
 #define GENTRACK_PRNG_H
 
@@ -21,7 +23,8 @@ void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream);
 /* The 64-bit LCG multiplier of the PCG reference (pcg32_random_r). */
 #define GENTRACK_PCG_MULT 6364136223846793005ull
 
-/* Inline: PSO draws two of these per particle dimension and iteration. */
+/* Inline: cheap enough for one-off draws; the particle stages use the lane
+ * generator below instead. */
 static inline uint32_t gentrack_rng_u32(gentrack_rng *r)
 {
     uint64_t old;
