@@ -5,7 +5,12 @@
 #     each with positive median <= p90 <= p99 times, and a gentrack/peer ratio;
 #   - the summary line of gentrack-bench is passed through;
 #   - arguments after -- reach gentrack-bench (--assoc global shows as assoc_mode=0);
-#   - an unknown peer and --rounds 0 are refused with exit 2, naming the problem.
+#   - an unknown peer and --rounds 0 are refused with exit 2, naming the problem;
+#   - --scaling 5,10 (20 frames, one round, --plot): one row per target count in
+#     the ms-per-frame and the per-target tables, each with the target count, a
+#     width proportional to it and positive numbers for the four gentrack modes
+#     and the three peers; per-stage and counter tables; a PNG; a bad target list,
+#     an unknown mode and --plot without --scaling are refused with exit 2.
 #
 # usage: test_bench_peers.sh BUILD_TOOLS_DIR   (the folder holding gentrack-bench)
 # Environment: GENTRACK_BENCH_VENV passed through (default ~/.cache/gentrack/bench-venv;
@@ -55,6 +60,44 @@ rc=$?
 python3 "$SCRIPT" --preset robot --rounds 0 --bench "$BENCH" >/dev/null 2>"$tmp/err"
 rc=$?
 [ $rc -eq 2 ] && grep -q "rounds" "$tmp/err" && ok "--rounds 0 refused" || bad "--rounds 0 (rc $rc)"
+
+python3 "$SCRIPT" --scaling 5,10 --frames 20 --rounds 1 --plot "$tmp/scaling.png" --bench "$BENCH" \
+    >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [ $rc -ne 0 ]; then
+    bad "--scaling exited $rc"; cat "$tmp/err"
+else
+    ok "--scaling exits 0"
+    # rows of the two timing tables: | N | width | dets/frame | 4 modes | 3 peers |
+    for table in "median ms per frame" "microseconds per target"; do
+        if awk -v want="$table" '
+              index($0, want) == 1 { on = 1; next }
+              on && /^(median|microseconds|gentrack) / { on = 0 }
+              on && /^\| [0-9]/ { n = split($0, c, "|"); rows++
+                  if (n - 2 != 10) bad = 1
+                  ns = ns " " c[2] + 0
+                  if (c[3] + 0 != 16 * (c[2] + 0)) bad = 1
+                  for (i = 4; i <= 11; i++) if (!(c[i] + 0 > 0)) bad = 1 }
+              END { if (rows != 2 || ns != " 5 10") bad = 1; exit bad }' "$tmp/out"; then
+            ok "--scaling: '$table' has one row per N with positive numbers"
+        else
+            bad "--scaling: '$table' malformed"; cat "$tmp/out"
+        fi
+    done
+    grep -q '^| auto | pso | ' "$tmp/out" && grep -q '^| region | 10 | ' "$tmp/out" \
+        && ok "--scaling: per-stage and counter tables" || { bad "no stage or counter rows"; cat "$tmp/out"; }
+    if [ "$(head -c 4 "$tmp/scaling.png" 2>/dev/null | od -An -c | tr -d ' ')" = "211PNG" ]; then
+        ok "--plot writes a PNG"
+    else
+        bad "--plot: no PNG"; cat "$tmp/err"
+    fi
+fi
+for args in "--scaling 0,10" "--scaling ten" "--scaling 5 --modes nearest" "--preset robot --plot $tmp/x.png"; do
+    # shellcheck disable=SC2086
+    python3 "$SCRIPT" $args --bench "$BENCH" >/dev/null 2>"$tmp/err"
+    rc=$?
+    [ $rc -eq 2 ] && [ -s "$tmp/err" ] && ok "refused: $args" || bad "not refused (rc $rc): $args"
+done
 
 echo "bench-peers: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
