@@ -136,13 +136,19 @@ static int cell_span(float lo, float hi, float extent, uint32_t cell, uint32_t n
     return 1;
 }
 
+/* ceil(n / 2): 2x2 blocks along one side. */
+static uint32_t half_up(uint32_t n)
+{
+    return n / 2u + (n & 1u);
+}
+
 uint32_t gentrack_grid_label_capacity(uint32_t cols, uint32_t rows)
 {
     uint64_t n;
 
     if (cols == 0 || rows == 0)
         return 0;
-    n = (uint64_t)(cols / 2u + (cols & 1u)) * (uint64_t)(rows / 2u + (rows & 1u)) + 1u;
+    n = (uint64_t)half_up(cols) * (uint64_t)half_up(rows) + 1u;
     return n > UINT32_MAX ? UINT32_MAX : (uint32_t)n;
 }
 
@@ -165,7 +171,7 @@ void gentrack_grid_layout(gentrack_layout *l, gentrack_grid *g, uint32_t width, 
     /* A grid whose labels do not fit 16 bits, or whose size overflows, fails
      * the whole walk rather than being placed too small. */
     if (cap > LABEL_ENTRIES_MAX || !gentrack_size_mul(rows, wpr, &nwords) ||
-        !gentrack_size_mul(rows, cols, &ncells))
+        !gentrack_size_mul(half_up(rows), half_up(cols), &ncells))
         l->overflow = 1;
     bits = GENTRACK_TAKE(l, uint32_t, nwords);
     labels = GENTRACK_TAKE(l, uint16_t, ncells);
@@ -187,7 +193,9 @@ void gentrack_grid_layout(gentrack_layout *l, gentrack_grid *g, uint32_t width, 
     g->img_w = (float)width;
     g->img_h = (float)height;
     g->label_cap = cap;
+    g->block_cols = half_up(cols);
     g->n_labels = 0;
+    g->n_prov = 0;
     if (l->mode == GENTRACK_LAYOUT_PLACE && bits != NULL) {
         /* labels and parent need no clearing for correctness; clearing them
          * once keeps the whole arena deterministic */
@@ -209,6 +217,7 @@ void gentrack_grid_clear(gentrack_grid *g)
     if (g == NULL)
         return;
     g->n_labels = 0;
+    g->n_prov = 0;
     if (bits_ok(g))
         memset(g->bits, 0, (size_t)g->rows * g->words_per_row * sizeof *g->bits);
 }
@@ -271,21 +280,6 @@ int gentrack_grid_get(const gentrack_grid *g, uint32_t x, uint32_t y)
     return (int)((g->bits[(size_t)y * g->words_per_row + (x >> 5)] >> (x & 31u)) & 1u);
 }
 
-/* Fills n labels with v, eight at a time through memcpy (aliasing-safe;
- * compilers emit plain stores for it). */
-static void fill16(uint16_t *p, uint32_t n, uint16_t v)
-{
-    uint16_t pat[8];
-    uint32_t i;
-
-    for (i = 0; i < 8u; i++)
-        pat[i] = v;
-    for (; n >= 8u; n -= 8u, p += 8)
-        memcpy(p, pat, sizeof pat);
-    for (i = 0; i < n; i++)
-        p[i] = v;
-}
-
 /* Root of a provisional label, halving the path on the way. Links always go
  * from a larger root to a smaller one, so parent[i] <= i and every root is
  * the smallest label of its set. */
@@ -317,20 +311,22 @@ static uint32_t uf_find(uint16_t *parent, uint32_t x)
  */
 uint32_t gentrack_grid_label(gentrack_grid *g)
 {
-    uint32_t cols, rows, cap, next = 0, y, i, x, a, e, n = 0;
+    uint32_t cols, rows, cap, bc, next = 0, y, i, x, a, e, n = 0;
     uint16_t *parent, *labels;
     row_scan cur, prev;
 
     if (g == NULL)
         return 0;
     g->n_labels = 0;
+    g->n_prov = 0;
     if (!bits_ok(g) || g->labels == NULL || g->parent == NULL)
         return 0;
     cols = g->cols;
     rows = g->rows;
     cap = g->label_cap;
+    bc = g->block_cols;
     /* a grid whose label_cap disagrees with its size is not labelled */
-    if (cap < gentrack_grid_label_capacity(cols, rows) || cap > LABEL_ENTRIES_MAX)
+    if (cap < gentrack_grid_label_capacity(cols, rows) || cap > LABEL_ENTRIES_MAX || bc != half_up(cols))
         return 0;
     parent = g->parent;
     labels = g->labels;
@@ -339,11 +335,14 @@ uint32_t gentrack_grid_label(gentrack_grid *g)
     cur.last = prev.last = last_word_mask(cols);
     cur.cols = prev.cols = cols;
 
-    /* pass one: a provisional label per run, kept only in the run's last
-     * cell (any cell of a run finds its end with one next_clear); the
-     * equivalences go to parent[] */
+    /* pass one: a provisional label per run, kept in the 2x2 block holding
+     * the run's last cell (any cell of a run finds its end with one
+     * next_clear); the equivalences go to parent[]. Two set cells of one
+     * block are 8-adjacent, so a block never holds two components: when a
+     * run overwrites the entry of a run of the row above (same block row),
+     * the two were already merged. */
     for (y = 0; y < rows; y++) {
-        uint16_t *lrow = labels + (size_t)y * cols;
+        uint16_t *lrow = labels + (size_t)(y >> 1) * bc;
         cur.w = g->bits + (size_t)y * g->words_per_row;
         prev.w = cur.w - (y ? g->words_per_row : 0u);
         for (x = 0; (a = next_set(&cur, x)) < cols; x = e + 1u) {
@@ -351,13 +350,13 @@ uint32_t gentrack_grid_label(gentrack_grid *g)
             e = next_clear(&cur, a); /* run is [a, e - 1] */
             if (y > 0) {
                 /* 8-adjacency: runs of the row above meeting [a - 1, e] */
-                const uint16_t *lprev = lrow - cols;
+                const uint16_t *lprev = labels + (size_t)((y - 1u) >> 1) * bc;
                 lo = a ? a - 1u : 0u;
                 hi = e < cols ? e : cols - 1u;
                 for (s = next_set(&prev, lo); s <= hi; s = next_set(&prev, pe)) {
                     uint32_t r;
                     pe = next_clear(&prev, s);
-                    r = uf_find(parent, lprev[pe - 1u]);
+                    r = uf_find(parent, lprev[(pe - 1u) >> 1]);
                     if (lab == 0) {
                         lab = r;
                     } else if (r < lab) {
@@ -379,7 +378,7 @@ uint32_t gentrack_grid_label(gentrack_grid *g)
                     lab = uf_find(parent, next);
                 }
             }
-            lrow[e - 1u] = (uint16_t)lab;
+            lrow[(e - 1u) >> 1] = (uint16_t)lab;
             if (e >= cols)
                 break;
         }
@@ -388,38 +387,38 @@ uint32_t gentrack_grid_label(gentrack_grid *g)
     /* flatten: parent[i] < i is already final, so one increasing sweep turns
      * every entry into a compact label. Roots are the smallest label of their
      * set, created at the component's first cell in raster order, so final
-     * labels follow raster order of first appearance. */
+     * labels follow raster order of first appearance. There is no second
+     * pass over the cells: a reader resolves a run's label through parent[]. */
     for (i = 1; i <= next; i++) {
         if (parent[i] == i)
             parent[i] = (uint16_t)++n;
         else
             parent[i] = parent[parent[i]];
     }
-
-    /* pass two: resolve each run's label once and fill the run */
-    for (y = 0; y < rows; y++) {
-        uint16_t *lrow = labels + (size_t)y * cols;
-        cur.w = g->bits + (size_t)y * g->words_per_row;
-        for (x = 0; (a = next_set(&cur, x)) < cols; x = e + 1u) {
-            e = next_clear(&cur, a);
-            fill16(lrow + a, e - a, parent[lrow[e - 1u]]);
-            if (e >= cols)
-                break;
-        }
-    }
+    g->n_prov = next;
     g->n_labels = n;
     return n;
 }
 
+/* Final label of the run of row y whose last cell is e - 1 (0 when the
+ * stored entry is not one of the last label()'s provisional labels). */
+static uint32_t run_label(const gentrack_grid *g, uint32_t y, uint32_t e)
+{
+    const uint32_t v = g->labels[(size_t)(y >> 1) * g->block_cols + ((e - 1u) >> 1)];
+    return v != 0 && v <= g->n_prov ? g->parent[v] : 0u;
+}
+
 uint32_t gentrack_grid_label_cell(const gentrack_grid *g, uint32_t x, uint32_t y)
 {
-    uint32_t v;
+    row_scan r;
 
-    if (!gentrack_grid_get(g, x, y) || g->labels == NULL)
+    if (!gentrack_grid_get(g, x, y) || g->labels == NULL || g->parent == NULL || g->n_prov == 0)
         return 0;
-    v = g->labels[(size_t)y * g->cols + x];
-    /* a bit set after label() has no label yet */
-    return v <= g->n_labels ? v : 0;
+    r.w = g->bits + (size_t)y * g->words_per_row;
+    r.nw = g->words_per_row;
+    r.last = last_word_mask(g->cols);
+    r.cols = g->cols;
+    return run_label(g, y, next_clear(&r, x));
 }
 
 uint32_t gentrack_grid_label_at(const gentrack_grid *g, float px, float py)
@@ -473,8 +472,8 @@ uint32_t gentrack_grid_labels_in_rect(const gentrack_grid *g, float x0, float y0
         *truncated = 0;
     if (out == NULL)
         cap = 0;
-    if (!bits_ok(g) || g->labels == NULL || !isfinite(x0) || !isfinite(y0) || !isfinite(x1) ||
-        !isfinite(y1))
+    if (!bits_ok(g) || g->labels == NULL || g->parent == NULL || g->n_prov == 0 || !isfinite(x0) ||
+        !isfinite(y0) || !isfinite(x1) || !isfinite(y1))
         return 0;
     if (!cell_span(x0, x1, g->img_w, g->cell, g->cols, &cx0, &cx1) ||
         !cell_span(y0, y1, g->img_h, g->cell, g->rows, &cy0, &cy1))
@@ -483,14 +482,14 @@ uint32_t gentrack_grid_labels_in_rect(const gentrack_grid *g, float x0, float y0
     r.last = last_word_mask(g->cols);
     r.cols = g->cols;
     for (y = cy0; y <= cy1; y++) {
-        const uint16_t *lrow = g->labels + (size_t)y * g->cols;
         r.w = g->bits + (size_t)y * g->words_per_row;
-        /* one label per run: look at the first cell of each run in range */
+        /* one label per run met by the range */
         for (s = next_set(&r, cx0); s <= cx1; s = next_set(&r, s)) {
-            uint16_t v = lrow[s];
-            if (v != 0 && v <= g->n_labels)
-                insert_label(out, &n, cap, v, &trunc);
+            uint32_t v;
             s = next_clear(&r, s);
+            v = run_label(g, y, s);
+            if (v != 0)
+                insert_label(out, &n, cap, (uint16_t)v, &trunc);
             if (s >= g->cols)
                 break;
         }

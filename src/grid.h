@@ -6,8 +6,11 @@
  * algorithm over the bitset: pass one walks the runs of set bits of each row
  * (word at a time), gives each run a provisional label or the label of an
  * 8-adjacent run in the row above, and records equivalences in a union-find
- * forest; pass two resolves every occupied cell to a compact label 1..L in
- * raster order of first appearance. Background cells read as label 0. */
+ * forest, which a sweep then flattens into compact labels 1..L in raster
+ * order of first appearance. The second pass is done lazily: labels are kept
+ * per 2x2 block of cells (set cells of one block are always 8-connected), a
+ * quarter of a per-cell array, and a read resolves the label of the run that
+ * holds the cell. Background cells read as label 0. */
 #ifndef GENTRACK_GRID_H
 #define GENTRACK_GRID_H
 
@@ -23,10 +26,13 @@ typedef struct gentrack_grid {
     uint32_t cell;              /* pixels per cell side */
     float img_w, img_h;         /* image size in pixels, for clipping */
     uint32_t *bits;             /* rows * words_per_row; bit (x & 31) of word x >> 5 */
-    uint16_t *labels;           /* rows * cols; valid only where the bit is set, after label() */
-    uint16_t *parent;           /* union-find forest over provisional labels */
+    uint16_t *labels;           /* ceil(rows/2) * ceil(cols/2) blocks: provisional label of
+                                   the runs ending in the block, after label() */
+    uint16_t *parent;           /* union-find forest; after label(): provisional -> final */
     uint32_t label_cap;         /* ceil(cols/2) * ceil(rows/2) + 1 provisional labels */
+    uint32_t block_cols;        /* ceil(cols / 2) */
     uint32_t n_labels;          /* clusters found by the last label() */
+    uint32_t n_prov;            /* provisional labels of the last label() */
 } gentrack_grid;
 
 /* Number of provisional labels the labeller may need for a grid of
@@ -74,7 +80,9 @@ uint32_t gentrack_grid_label(gentrack_grid *g);
  * point outside the image, or a non-finite point. Valid after label(). */
 uint32_t gentrack_grid_label_at(const gentrack_grid *g, float px, float py);
 
-/* Label of cell (x, y); 0 for background or out of range. */
+/* Label of cell (x, y); 0 for background or out of range. Valid for the
+ * bits as the last label() saw them. Cost: one scan to the end of the
+ * cell's run (a word at a time). */
 uint32_t gentrack_grid_label_cell(const gentrack_grid *g, uint32_t x, uint32_t y);
 
 /*
