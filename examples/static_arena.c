@@ -9,11 +9,11 @@
 #define T 32
 #define D 64
 #define S 16
-#define H 16
+#define H 8
 #define IMG_W 640
 #define IMG_H 480
 #define CELL 8
-#define K 64
+#define K 32 /* gentrack_solver_side(): min(T, 128) */
 
 static uint64_t arena[GENTRACK_MEM_SIZE_BOUND(T, D, S, H, 0, IMG_W, IMG_H, CELL, K) / 8];
 

@@ -3,49 +3,21 @@
 #include <math.h>
 #include <string.h>
 
-/* Sorts idx[0..n) by key[idx] ascending (heapsort: in place, O(n log n),
- * no recursion; ties keep no particular order, so callers break them by
- * index themselves where it matters). */
-static int before(const float *key, uint32_t a, uint32_t b)
-{
-    return key[a] < key[b] || (key[a] == key[b] && a < b);
-}
-
-static void sift(uint32_t *idx, uint32_t n, uint32_t i, const float *key)
-{
-    for (;;) {
-        uint32_t l = 2u * i + 1u, r = l + 1u, m = i, t;
-        if (l < n && before(key, idx[m], idx[l]))
-            m = l;
-        if (r < n && before(key, idx[m], idx[r]))
-            m = r;
-        if (m == i)
-            return;
-        t = idx[i];
-        idx[i] = idx[m];
-        idx[m] = t;
-        i = m;
-    }
-}
-
-static void sort_by(uint32_t *idx, uint32_t n, const float *key)
-{
-    uint32_t i, t;
-    if (n < 2)
-        return;
-    for (i = n / 2u; i-- > 0;)
-        sift(idx, n, i, key);
-    for (i = n - 1u; i > 0; i--) {
-        t = idx[0];
-        idx[0] = idx[i];
-        idx[i] = t;
-        sift(idx, i, 0, key);
-    }
-}
+#include "sort.h"
 
 static float clampf(float x, float lo, float hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* floor(f) clamped to a tile index in [0, n - 1], n >= 1; NaN gives 0. The
+ * clamp happens in float, before the conversion (an out-of-range or NaN
+ * float to integer conversion is undefined behaviour). */
+static uint32_t tile_index(float f, uint32_t n)
+{
+    if (!(f > 0.0f))
+        return 0u;
+    return f >= (float)(n - 1u) ? n - 1u : (uint32_t)f;
 }
 
 /* The point of the image nearest to a track's centre: inside its box
@@ -65,7 +37,7 @@ typedef struct build_ctx {
 } build_ctx;
 
 /* Appends the tracks trk_idx[s .. s+n) as one cluster. */
-static void emit(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int split)
+static void emit(build_ctx *b, uint32_t s, uint32_t n, int split)
 {
     gentrack_clusters *c = b->c;
     const float e = 0.5f + b->cfg->grid_inflate;
@@ -81,7 +53,6 @@ static void emit(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int split
         r[3] = fmaxf(r[3], x->v + e * x->h);
     }
     c->trk_off[c->n] = s;
-    c->label[c->n] = label;
     c->split[c->n] = (uint8_t)split;
     c->n++;
     c->trk_off[c->n] = s + n;
@@ -102,35 +73,48 @@ static void centre_bounds(const build_ctx *b, uint32_t s, uint32_t n, float *x0,
     }
 }
 
-/* Recursive median bisection along the wider axis of the track centres until
- * every part fits the solver (the paper's spatial partition of a crowd).
- * Depth <= log2(max_targets) + 1, so the stack stays bounded. */
-static void bisect(build_ctx *b, uint32_t s, uint32_t n, uint32_t label, int split)
+/* Median bisection along the wider axis of the track centres until every
+ * part fits the solver (the paper's spatial partition of a crowd). Iterative,
+ * with an explicit stack of the parts still to cut: a part of n > K >= 1
+ * tracks is cut into halves of at most ceil(n / 2), so at most
+ * log2(GENTRACK_MAX_TARGETS_LIMIT) + 1 parts wait at once. Parts come out in
+ * the order the recursive form would give (lower half first). */
+#define BISECT_STACK 16u
+static void bisect(build_ctx *b, uint32_t s0, uint32_t n0)
 {
     gentrack_clusters *c = b->c;
-    float x0, y0, x1, y1;
-    uint32_t i, half;
-    int along_x;
+    uint32_t st_s[BISECT_STACK], st_n[BISECT_STACK], top = 0;
 
-    if (n <= c->K) {
-        emit(b, s, n, label, split);
-        return;
+    st_s[top] = s0;
+    st_n[top++] = n0;
+    while (top > 0) {
+        const uint32_t s = st_s[--top], n = st_n[top];
+        float x0, y0, x1, y1;
+        uint32_t i, half;
+        int along_x;
+        if (n <= c->K || top + 2u > BISECT_STACK) {
+            emit(b, s, n, 1); /* the stack bound makes the second test unreachable */
+            continue;
+        }
+        centre_bounds(b, s, n, &x0, &y0, &x1, &y1);
+        along_x = x1 - x0 >= y1 - y0;
+        for (i = s; i < s + n; i++) {
+            const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
+            b->coord[c->trk_idx[i]] = along_x ? x->u : x->v;
+        }
+        gentrack_sort_by_key(&c->trk_idx[s], n, b->coord);
+        half = n / 2u;
+        /* upper half pushed first, so the lower half is cut (and emitted) first */
+        st_s[top] = s + half;
+        st_n[top++] = n - half;
+        st_s[top] = s;
+        st_n[top++] = half;
     }
-    centre_bounds(b, s, n, &x0, &y0, &x1, &y1);
-    along_x = x1 - x0 >= y1 - y0;
-    for (i = s; i < s + n; i++) {
-        const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
-        b->coord[c->trk_idx[i]] = along_x ? x->u : x->v;
-    }
-    sort_by(&c->trk_idx[s], n, b->coord);
-    half = n / 2u;
-    bisect(b, s, half, label, 1);
-    bisect(b, s + half, n - half, label, 1);
 }
 
 /* auto mode: an oversized cluster is first split by the region grid laid over
  * its own extent, then bisected where a tile is still too large. */
-static void split_by_regions(build_ctx *b, uint32_t s, uint32_t n, uint32_t label)
+static void split_by_regions(build_ctx *b, uint32_t s, uint32_t n)
 {
     const gentrack_config *cfg = b->cfg;
     gentrack_clusters *c = b->c;
@@ -143,19 +127,19 @@ static void split_by_regions(build_ctx *b, uint32_t s, uint32_t n, uint32_t labe
         const gentrack_box *x = &b->tr->box[c->trk_idx[i]];
         const float fx = x1 > x0 ? (x->u - x0) / (x1 - x0) : 0.0f;
         const float fy = y1 > y0 ? (x->v - y0) / (y1 - y0) : 0.0f;
-        const uint32_t tx = fx >= 1.0f ? nx - 1u : (uint32_t)(fx * (float)nx);
-        const uint32_t ty = fy >= 1.0f ? ny - 1u : (uint32_t)(fy * (float)ny);
+        const uint32_t tx = tile_index(fx * (float)nx, nx);
+        const uint32_t ty = tile_index(fy * (float)ny, ny);
         b->coord[c->trk_idx[i]] = (float)(ty * nx + tx);
     }
-    sort_by(&c->trk_idx[s], n, b->coord);
+    gentrack_sort_by_key(&c->trk_idx[s], n, b->coord);
     for (i = s; i < s + n; i = j) {
         const float tile = b->coord[c->trk_idx[i]];
         for (j = i + 1; j < s + n && b->coord[c->trk_idx[j]] == tile; j++)
             ;
         if (j - i <= c->K)
-            emit(b, i, j - i, label, 1);
+            emit(b, i, j - i, 1);
         else
-            bisect(b, i, j - i, label, 1);
+            bisect(b, i, j - i);
     }
 }
 
@@ -250,10 +234,9 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
         float x, y;
         clamped_centre(grid, &tr->box[t], &x, &y);
         if (region) {
-            const uint32_t tx = (uint32_t)(x / grid->img_w * (float)cfg->region_cols);
-            const uint32_t ty = (uint32_t)(y / grid->img_h * (float)cfg->region_rows);
-            c->key[t] = (ty < cfg->region_rows ? ty : cfg->region_rows - 1u) * cfg->region_cols +
-                        (tx < cfg->region_cols ? tx : cfg->region_cols - 1u);
+            const uint32_t tx = tile_index(x / grid->img_w * (float)cfg->region_cols, cfg->region_cols);
+            const uint32_t ty = tile_index(y / grid->img_h * (float)cfg->region_rows, cfg->region_rows);
+            c->key[t] = ty * cfg->region_cols + tx;
         } else {
             const uint32_t lab = gentrack_grid_label_at(grid, x, y);
             c->key[t] = lab > 0 ? lab - 1u : L + orphans++;
@@ -265,7 +248,7 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
         c->trk_idx[t] = t;
         coord[t] = (float)c->key[t];
     }
-    sort_by(c->trk_idx, T, coord);
+    gentrack_sort_by_key(c->trk_idx, T, coord);
 
     for (i = 0; i < groups; i++) {
         c->n_parts[i] = 0;
@@ -273,19 +256,18 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
     }
     for (i = 0; i < T; i = k) {
         const uint32_t g = c->key[c->trk_idx[i]], first = c->n;
-        const uint32_t label = !region && g < L ? g + 1u : 0u;
         for (k = i + 1; k < T && c->key[c->trk_idx[k]] == g; k++)
             ;
         if (k - i > ctr->largest_cluster)
             ctr->largest_cluster = k - i;
         if (k - i <= c->K)
-            emit(&b, i, k - i, label, 0);
+            emit(&b, i, k - i, 0);
         else {
             ctr->clusters_split++;
             if (cfg->assoc_mode == GENTRACK_ASSOC_AUTO)
-                split_by_regions(&b, i, k - i, label);
+                split_by_regions(&b, i, k - i);
             else
-                bisect(&b, i, k - i, label, 1);
+                bisect(&b, i, k - i);
         }
         c->first_part[g] = first;
         c->n_parts[g] = c->n - first;
@@ -330,10 +312,10 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
         const float y0 = x->v - 0.5f * x->h, y1 = x->v + 0.5f * x->h;
         if (region) {
             const float tw = grid->img_w / (float)cfg->region_cols, th = grid->img_h / (float)cfg->region_rows;
-            const uint32_t ax = (uint32_t)clampf(x0 / tw, 0.0f, (float)(cfg->region_cols - 1u));
-            const uint32_t bx = (uint32_t)clampf(x1 / tw, 0.0f, (float)(cfg->region_cols - 1u));
-            const uint32_t ay = (uint32_t)clampf(y0 / th, 0.0f, (float)(cfg->region_rows - 1u));
-            const uint32_t by = (uint32_t)clampf(y1 / th, 0.0f, (float)(cfg->region_rows - 1u));
+            const uint32_t ax = tile_index(x0 / tw, cfg->region_cols);
+            const uint32_t bx = tile_index(x1 / tw, cfg->region_cols);
+            const uint32_t ay = tile_index(y0 / th, cfg->region_rows);
+            const uint32_t by = tile_index(y1 / th, cfg->region_rows);
             uint32_t tx, ty;
             for (ty = ay; ty <= by; ty++)
                 for (tx = ax; tx <= bx; tx++)
@@ -391,7 +373,7 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
             }
             coord[c->det_idx[s0 + j]] = best;
         }
-        sort_by(&c->det_idx[s0], n, coord);
+        gentrack_sort_by_key(&c->det_idx[s0], n, coord);
         c->det_n[i] = c->K;
     }
 }

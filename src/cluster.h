@@ -31,7 +31,6 @@ typedef struct gentrack_clusters {
     uint32_t *det_cl;           /* the same size: clusters of each detection, row per detection */
     uint8_t *det_ncl;           /* max_detections */
     float *rect;                /* 4 per cluster: x0, y0, x1, y1 (pixels) of its region */
-    uint32_t *label;            /* per cluster: its grid label (0 for region tiles and orphans) */
     uint8_t *split;             /* per cluster: part of a split cluster */
     uint32_t *first_part;       /* per group (grid label - 1, orphan or region tile): first cluster */
     uint32_t *n_parts;          /* per group: clusters made from it */

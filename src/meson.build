@@ -11,6 +11,7 @@ gentrack_sources = files(
   'prng.c',
   'pso.c',
   'sample.c',
+  'sort.c',
   'status.c',
   'tracker.c',
   'update.c',

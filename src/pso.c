@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "sample.h"
+#include "sort.h"
 
 float gentrack_pso_constriction(float c1, float c2)
 {
@@ -17,36 +18,69 @@ static float centre_dist(float du, float dv)
     return sqrtf(du * du + dv * dv);
 }
 
+/* Keeps the GENTRACK_MAX_NEIGHBOURS nearest candidates in best[]/nei[],
+ * sorted by (distance, index): the same list whatever order the candidates
+ * come in. */
+static void keep_nearest(float *best, uint32_t *nei, uint32_t *n, float d, uint32_t j)
+{
+    uint32_t k;
+    if (*n == GENTRACK_MAX_NEIGHBOURS &&
+        (d > best[*n - 1] || (d == best[*n - 1] && j > nei[*n - 1])))
+        return;
+    k = *n < GENTRACK_MAX_NEIGHBOURS ? (*n)++ : *n - 1;
+    while (k > 0 && (best[k - 1] > d || (best[k - 1] == d && nei[k - 1] > j))) {
+        best[k] = best[k - 1];
+        nei[k] = nei[k - 1];
+        k--;
+    }
+    best[k] = d;
+    nei[k] = j;
+}
+
+/* Candidates of track i on one side of it in the u order (step +1 or -1
+ * from rank r): the scan stops at the first track whose |du| alone reaches
+ * eps, since the centre distance is at least |du|. */
+static void scan_side(const gentrack_tracks *tr, uint32_t r, int step, float eps, float *best, uint32_t *nei,
+                      uint32_t *n)
+{
+    const uint32_t i = tr->by_u[r];
+    const gentrack_box *a = &tr->box[i];
+    uint32_t q = r;
+    while (step > 0 ? q + 1u < tr->n : q > 0u) {
+        uint32_t j;
+        float d;
+        q = step > 0 ? q + 1u : q - 1u;
+        j = tr->by_u[q];
+        if (!(fabsf(tr->box[j].u - a->u) < eps))
+            return;
+        d = centre_dist(tr->box[j].u - a->u, tr->box[j].v - a->v);
+        if (d < eps)
+            keep_nearest(best, nei, n, d, j);
+    }
+}
+
 void gentrack_find_neighbours(const gentrack_config *cfg, gentrack_tracks *tr)
 {
-    uint32_t i, j;
+    uint32_t i, r;
+    /* order by centre u (non-finite last, where no scan reaches them), then
+     * scan outwards from each track while |du| < eps: O(T log T) plus the
+     * tracks within eps in u, instead of every pair */
     for (i = 0; i < tr->n; i++) {
-        const gentrack_box *a = &tr->box[i];
+        tr->by_u[i] = i;
+        tr->key_u[i] = isfinite(tr->box[i].u) ? tr->box[i].u : HUGE_VALF;
+    }
+    gentrack_sort_by_key(tr->by_u, tr->n, tr->key_u);
+    for (r = 0; r < tr->n; r++) {
+        const uint32_t t = tr->by_u[r];
+        const gentrack_box *a = &tr->box[t];
         const float eps = cfg->nei_radius * gentrack_box_diag(a);
         float best[GENTRACK_MAX_NEIGHBOURS];
-        uint32_t *nei = &tr->nei[i * GENTRACK_MAX_NEIGHBOURS];
         uint32_t n = 0;
-        for (j = 0; j < tr->n; j++) {
-            float d;
-            uint32_t k;
-            if (j == i)
-                continue;
-            d = centre_dist(tr->box[j].u - a->u, tr->box[j].v - a->v);
-            if (!(d < eps))
-                continue;
-            /* insertion into a short sorted list keeps the nearest ones */
-            if (n == GENTRACK_MAX_NEIGHBOURS && d >= best[n - 1])
-                continue;
-            k = n < GENTRACK_MAX_NEIGHBOURS ? n++ : n - 1;
-            while (k > 0 && best[k - 1] > d) {
-                best[k] = best[k - 1];
-                nei[k] = nei[k - 1];
-                k--;
-            }
-            best[k] = d;
-            nei[k] = j;
+        if (isfinite(a->u)) {
+            scan_side(tr, r, -1, eps, best, &tr->nei[t * GENTRACK_MAX_NEIGHBOURS], &n);
+            scan_side(tr, r, +1, eps, best, &tr->nei[t * GENTRACK_MAX_NEIGHBOURS], &n);
         }
-        tr->n_nei[i] = (uint8_t)n;
+        tr->n_nei[t] = (uint8_t)n;
     }
 }
 
@@ -211,14 +245,15 @@ static void appearance_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t i0,
     }
 }
 
-/* eq.2 fitness of the m particles of track t from index i0, into f[]. */
-static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t i0, uint32_t m, const track_consts *kc,
+/* eq.2 fitness of the m particles of track t from its particle s0, into f[]. */
+static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, uint32_t m, const track_consts *kc,
                           float *f)
 {
     const gentrack_config *cfg = c->cfg;
     const gentrack_particles *p = c->p;
+    const uint32_t i0 = t * p->per_target + s0, w0 = gentrack_swarm_base(p, t) + s0;
     const chunk_pos pos = {{p->x[0] + i0, p->x[1] + i0, p->x[2] + i0, p->x[3] + i0}};
-    const chunk_pos prev = {{p->prev_x[0] + i0, p->prev_x[1] + i0, p->prev_x[2] + i0, p->prev_x[3] + i0}};
+    const chunk_pos prev = {{p->prev_x[0] + w0, p->prev_x[1] + w0, p->prev_x[2] + w0, p->prev_x[3] + w0}};
     const float lm = c->lambda_m, sh = cfg->sigma_h, sp = cfg->sigma_p, si = cfg->sigma_i;
     float fh[GENTRACK_PARTICLE_CHUNK], fp[GENTRACK_PARTICLE_CHUNK], so[GENTRACK_PARTICLE_CHUNK];
     uint32_t s;
@@ -248,14 +283,14 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
     track_consts k;
     float f;
     consts_of(c, t, &k);
-    fitness_chunk(c, t, t * c->p->per_target + s, 1, &k, &f);
+    fitness_chunk(c, t, s, 1, &k, &f);
     return f;
 }
 
 static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
 {
     const gentrack_particles *p = c->p;
-    const uint32_t S = p->per_target, base = t * S;
+    const uint32_t S = p->per_target, base = gentrack_swarm_base(p, t);
     uint32_t s, b = base;
     for (s = 1; s < S; s++)
         if (p->bfit[base + s] > p->bfit[b])
@@ -273,14 +308,33 @@ static uint32_t chunk_len(uint32_t S, uint32_t s)
     return S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK;
 }
 
+/* A fresh swarm for track t: PSO velocities 0, personal bests and prior
+ * positions at the sampled positions. */
+static void swarm_start(gentrack_particles *p, uint32_t t)
+{
+    const uint32_t S = p->per_target, i0 = t * S, w0 = gentrack_swarm_base(p, t);
+    uint32_t s;
+    int k;
+    for (k = 0; k < 4; k++) {
+        const float *x = p->x[k] + i0;
+        float *bx = p->bx[k] + w0, *px = p->prev_x[k] + w0, *vx = p->vx[k] + w0;
+        for (s = 0; s < S; s++) {
+            bx[s] = x[s];
+            px[s] = x[s];
+            vx[s] = 0.0f;
+        }
+    }
+}
+
 void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t)
 {
-    const uint32_t S = c->p->per_target;
+    const uint32_t S = c->p->per_target, w0 = gentrack_swarm_base(c->p, t);
     track_consts k;
     uint32_t s;
+    swarm_start(c->p, t);
     consts_of(c, t, &k);
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK)
-        fitness_chunk(c, t, t * S + s, chunk_len(S, s), &k, &c->p->bfit[t * S + s]);
+        fitness_chunk(c, t, s, chunk_len(S, s), &k, &c->p->bfit[w0 + s]);
     update_gbest(c, t);
 }
 
@@ -310,15 +364,16 @@ static void move_component(float *restrict x, float *restrict vx, const float *r
     }
 }
 
-/* One constriction-factor move of m particles from index i0; r holds 4m
- * draws for the cognitive term then 4m for the social term. */
+/* One constriction-factor move of m particles: positions from index i0,
+ * swarm state from w0; r holds 4m draws for the cognitive term then 4m for
+ * the social term. */
 static void move_chunk(const gentrack_pso_ctx *c, gentrack_particles *p, const float gb[4], const float lim[4],
-                       const float *r, uint32_t i0, uint32_t m)
+                       const float *r, uint32_t i0, uint32_t w0, uint32_t m)
 {
     const move_consts mc = {c->chi, c->cfg->pso_c1, c->cfg->pso_c2};
     uint32_t k;
     for (k = 0; k < 4; k++)
-        move_component(p->x[k] + i0, p->vx[k] + i0, p->bx[k] + i0, p->prev_x[k] + i0, r + k * m, r + (4u + k) * m, m,
+        move_component(p->x[k] + i0, p->vx[k] + w0, p->bx[k] + w0, p->prev_x[k] + w0, r + k * m, r + (4u + k) * m, m,
                        &mc, gb[k], lim[k], k >= 2 ? GENTRACK_MIN_SIDE : -FLT_MAX);
 }
 
@@ -339,19 +394,20 @@ void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t 
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
         const uint32_t m = chunk_len(S, s);
         gentrack_lanes_unit(rng, r, 8u * m);
-        move_chunk(c, p, gb, lim, r, t * S + s, m);
+        move_chunk(c, p, gb, lim, r, t * S + s, gentrack_swarm_base(p, t) + s, m);
     }
 }
 
-/* Personal bests of m particles from index i0 given their fitness f[]. */
-static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint32_t m)
+/* Personal bests (swarm index w0) of m particles (position index i0)
+ * given their fitness f[]. */
+static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint32_t w0, uint32_t m)
 {
-    float *bfit = p->bfit + i0;
+    float *bfit = p->bfit + w0;
     uint32_t s;
     int k;
     for (k = 0; k < 4; k++) {
         const float *x = p->x[k] + i0;
-        float *bx = p->bx[k] + i0;
+        float *bx = p->bx[k] + w0;
         for (s = 0; s < m; s++)
             bx[s] = f[s] > bfit[s] ? x[s] : bx[s];
     }
@@ -368,8 +424,8 @@ void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t)
     consts_of(c, t, &kc);
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
         const uint32_t m = chunk_len(S, s);
-        fitness_chunk(c, t, t * S + s, m, &kc, f);
-        keep_better(c->p, f, t * S + s, m);
+        fitness_chunk(c, t, s, m, &kc, f);
+        keep_better(c->p, f, t * S + s, gentrack_swarm_base(c->p, t) + s, m);
     }
     update_gbest(c, t);
 }

@@ -23,8 +23,11 @@ float gentrack_pso_constriction(float c1, float c2);
 /*
  * Psi of eq.4: for every live track, up to GENTRACK_MAX_NEIGHBOURS nearest
  * other tracks whose centre lies within epsilon_nei = nei_radius * diagonal
- * of the track's own box (so the threshold adapts to the target's size).
- * Uses the previous optimal states (tr->box before the update).
+ * of the track's own box (so the threshold adapts to the target's size),
+ * nearest first, equal distances by index. Uses the previous optimal states
+ * (tr->box before the update). Cost: a sort of the tracks by centre u, then
+ * for each track the tracks within epsilon_nei of it in u, O(T log T) at a
+ * fixed density (not every pair).
  */
 void gentrack_find_neighbours(const gentrack_config *cfg, gentrack_tracks *tr);
 
@@ -45,7 +48,11 @@ float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float
 /* eq.2 fitness of particle s of track t at its current position. */
 float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s);
 
-/* Fitness of the freshly sampled particles: personal bests and the global best. */
+/* Starts track t's swarm from its sampled positions (PSO velocities 0,
+ * personal bests and prior positions at the positions) and evaluates it:
+ * personal bests' fitness and the global best. The swarm state is at
+ * gentrack_swarm_base(p, t), so with swarm_per_track = 0 one track's swarm
+ * must finish (init, moves, evaluations) before the next one starts. */
 void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t);
 
 /* One constriction-factor move of every particle of track t (velocity and

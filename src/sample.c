@@ -33,9 +33,8 @@ typedef struct component_bounds {
 
 /* One component of m particles; rv and rx are the velocity and position
  * draws in (-1, 1). The loop vectorises. */
-static void sample_component(float *restrict x, float *restrict bx, float *restrict px, float *restrict vx,
-                             const float *restrict rv, const float *restrict rx, uint32_t m, float lambda_v,
-                             const component_bounds *cb)
+static void sample_component(float *restrict x, const float *restrict rv, const float *restrict rx, uint32_t m,
+                             float lambda_v, const component_bounds *cb)
 {
     const float vk = cb->v, au = cb->au, vm = cb->vm, ax = cb->ax, bk = cb->base, lo = cb->lo;
     uint32_t s;
@@ -44,11 +43,7 @@ static void sample_component(float *restrict x, float *restrict bx, float *restr
         const float vc = vr > vm ? vm : vr;
         const float vs = vc < -vm ? -vm : vc;
         const float xr = bk + lambda_v * vs + ax * rx[s];
-        const float xs = xr < lo ? lo : xr;
-        x[s] = xs;
-        bx[s] = xs;
-        px[s] = xs;
-        vx[s] = 0.0f;
+        x[s] = xr < lo ? lo : xr;
     }
 }
 
@@ -64,8 +59,7 @@ static void sample_chunk(const gentrack_config *cfg, const float base[4], const 
         /* a NaN track velocity counts as 0, as in gentrack_clamp_velocity */
         const component_bounds cb = {v[k] == v[k] ? v[k] : 0.0f, cfg->eps_v * mb->uv[k], mb->vmax[k],
                                      gx * mb->ux[k], base[k], k >= 2 ? GENTRACK_MIN_SIDE : -FLT_MAX};
-        sample_component(p->x[k] + i0, p->bx[k] + i0, p->prev_x[k] + i0, p->vx[k] + i0, r + k * m,
-                         r + (4u + k) * m, m, cfg->lambda_v, &cb);
+        sample_component(p->x[k] + i0, r + k * m, r + (4u + k) * m, m, cfg->lambda_v, &cb);
     }
 }
 

@@ -32,8 +32,8 @@ void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb);
  *   X_s = X + lambda_v * V_s + lambda_x * eps_x * U_X,  U_X in (-U_X^max, U_X^max)
  * with both U^max scaled by spread (>= 1: 1 + coast_spread * seconds coasted,
  * so the particles of a coasting track cover its growing uncertainty).
- * Sizes are kept >= GENTRACK_MIN_SIDE. PSO velocities start at 0 and the
- * personal bests at the sampled positions (their fitness is set by pso.c).
+ * Sizes are kept >= GENTRACK_MIN_SIDE. Writes positions only: the swarm
+ * state starts in gentrack_pso_init.
  * U_V and U_X are draws of gentrack_lanes_symmetric scaled by their bounds
  * (|U| <= U^max: the product may round onto the bound). Constant time per
  * particle; eight lane draws per particle.

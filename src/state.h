@@ -44,18 +44,36 @@ typedef struct gentrack_tracks {
     /* neighbours (indices into the live tracks), found once per frame */
     uint32_t *nei;              /* GENTRACK_MAX_NEIGHBOURS per track */
     uint8_t *n_nei;
+    uint32_t *by_u;             /* scratch of the search: tracks ordered by centre u */
+    float *key_u;               /* scratch of the search: the sort key per track */
 } gentrack_tracks;
 
+/*
+ * Particle positions are kept for every track (the costs of eq.6 read them
+ * after PSO). The swarm state (PSO velocity, personal best and its fitness,
+ * prior position) lives only while a track's swarm runs: with appearance
+ * (descriptor_len > 0) the PSO runs iteration by iteration over all tracks,
+ * because the describe callback takes every track's particles at once, so the
+ * swarm state is kept per track; without it the PSO runs one track at a time
+ * and one track's worth of swarm state is reused (swarm_per_track = 0).
+ */
 typedef struct gentrack_particles {
     uint32_t per_target;        /* S */
-    float *x[4];                /* position u, v, w, h */
-    float *vx[4];               /* PSO velocity */
-    float *bx[4];               /* personal best */
-    float *bfit;                /* personal best fitness */
-    float *prev_x[4];           /* position before the last PSO move (f^p) */
+    uint32_t swarm_per_track;   /* 1: swarm arrays hold T * S entries; 0: S */
+    float *x[4];                /* position u, v, w, h (T * S) */
+    float *vx[4];               /* PSO velocity (swarm) */
+    float *bx[4];               /* personal best (swarm) */
+    float *bfit;                /* personal best fitness (swarm) */
+    float *prev_x[4];           /* position before the last PSO move, f^p (swarm) */
     float *desc;                /* current descriptors, S * A per track */
     float *prev_desc;           /* descriptors at prev_x */
 } gentrack_particles;
+
+/* Index of track t's first particle in the swarm arrays. */
+static inline uint32_t gentrack_swarm_base(const gentrack_particles *p, uint32_t t)
+{
+    return p->swarm_per_track ? t * p->per_target : 0u;
+}
 
 /* This frame's accepted detections (validated, capped, centre form). */
 typedef struct gentrack_dets {

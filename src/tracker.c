@@ -12,6 +12,14 @@
 #include "sample.h"
 #include "update.h"
 
+/* GENTRACK_MEM_SIZE_BOUND (gentrack.h) spells the layout below out with
+ * literal sizes; these fail to compile when the two drift apart. */
+typedef char bound_header[sizeof(gentrack_tracker) <= GENTRACK_HEADER_BOUND ? 1 : -1];
+typedef char bound_box[sizeof(gentrack_box) == 16 && sizeof(gentrack_pair) == 8 ? 1 : -1];
+typedef char bound_neighbours[GENTRACK_MAX_NEIGHBOURS == 8u ? 1 : -1];
+typedef char bound_det_clusters[GENTRACK_MAX_DET_CLUSTERS == 8u ? 1 : -1];
+typedef char bound_groups[GENTRACK_CLUSTER_GROUPS(1u) == 256u && GENTRACK_CLUSTER_GROUPS(200u) == 400u ? 1 : -1];
+
 /* Events one frame can produce: each live track is at most lost or
  * recovered, confirmed and removed, and each birth adds born (+ confirmed). */
 static uint32_t event_capacity(const gentrack_config *cfg)
@@ -69,15 +77,20 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     tr->has_ref = GENTRACK_TAKE(l, uint8_t, T);
     tr->nei = GENTRACK_TAKE(l, uint32_t, T * GENTRACK_MAX_NEIGHBOURS);
     tr->n_nei = GENTRACK_TAKE(l, uint8_t, T);
+    tr->by_u = GENTRACK_TAKE(l, uint32_t, T);
+    tr->key_u = GENTRACK_TAKE(l, float, T);
 
+    /* the swarm state covers every track only when the batched describe
+     * callback needs it (see state.h) */
     p->per_target = (uint32_t)S;
+    p->swarm_per_track = A ? 1u : 0u;
     for (k = 0; k < 4; k++) {
         p->x[k] = GENTRACK_TAKE(l, float, TS);
-        p->vx[k] = GENTRACK_TAKE(l, float, TS);
-        p->bx[k] = GENTRACK_TAKE(l, float, TS);
-        p->prev_x[k] = GENTRACK_TAKE(l, float, TS);
+        p->vx[k] = GENTRACK_TAKE(l, float, A ? TS : S);
+        p->bx[k] = GENTRACK_TAKE(l, float, A ? TS : S);
+        p->prev_x[k] = GENTRACK_TAKE(l, float, A ? TS : S);
     }
-    p->bfit = GENTRACK_TAKE(l, float, TS);
+    p->bfit = GENTRACK_TAKE(l, float, A ? TS : S);
     p->desc = A ? GENTRACK_TAKE(l, float, TS * A) : NULL;
     p->prev_desc = A ? GENTRACK_TAKE(l, float, TS * A) : NULL;
     trk->boxes = A ? GENTRACK_TAKE(l, gentrack_rect, TS > D ? TS : D) : NULL;
@@ -125,7 +138,6 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     cl->det_cl = global ? NULL : GENTRACK_TAKE(l, uint32_t, D * GENTRACK_MAX_DET_CLUSTERS);
     cl->det_ncl = global ? NULL : GENTRACK_TAKE(l, uint8_t, D);
     cl->rect = global ? NULL : GENTRACK_TAKE(l, float, 4 * T);
-    cl->label = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
     cl->split = global ? NULL : GENTRACK_TAKE(l, uint8_t, T);
     cl->first_part = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
     cl->n_parts = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
@@ -368,52 +380,85 @@ static void predict(gentrack_tracker *trk)
     }
 }
 
+/* Sampling (eq.1) for every live track; a coasting track's position grows
+ * uncertain, so its particles spread. */
+static void sample_all(gentrack_tracker *trk)
+{
+    const gentrack_config *cfg = &trk->cfg;
+    gentrack_tracks *tr = &trk->tracks;
+    uint32_t t;
+    for (t = 0; t < tr->n; t++) {
+        const float spread = 1.0f + cfg->coast_spread * (float)tr->unmatched[t] / cfg->frame_rate;
+        gentrack_sample_particles(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], &trk->particles, t, spread);
+    }
+}
+
+/* PSO (eq.2-4) on motion alone, one track's swarm after the other. */
+static void swarm_each_track(gentrack_tracker *trk, const gentrack_pso_ctx *c)
+{
+    uint32_t t, it;
+    for (t = 0; t < trk->tracks.n; t++) {
+        gentrack_pso_init(c, t);
+        for (it = 0; it < trk->cfg.pso_iterations; it++) {
+            gentrack_pso_move(c, &trk->rng, t);
+            gentrack_pso_evaluate(c, t);
+        }
+    }
+}
+
+/* PSO with appearance: iteration by iteration over all tracks, since the
+ * describe callback takes every particle of the frame at once. Returns 0
+ * when the callback failed (the rest of the frame is motion only). */
+static int swarm_all_tracks(gentrack_tracker *trk, gentrack_pso_ctx *c, gentrack_counters *ctr)
+{
+    const uint32_t n = trk->tracks.n;
+    int appearance = describe_particles(trk, ctr);
+    uint32_t t, it;
+
+    if (appearance)
+        save_particle_descriptors(trk);
+    /* eq.3 without appearance: lambda_s counts as 0, so f = f_m */
+    c->lambda_s = appearance ? trk->cfg.lambda_s : 0.0f;
+    c->lambda_m = appearance ? trk->cfg.lambda_m : 1.0f;
+    for (t = 0; t < n; t++)
+        gentrack_pso_init(c, t);
+    for (it = 0; it < trk->cfg.pso_iterations; it++) {
+        for (t = 0; t < n; t++)
+            gentrack_pso_move(c, &trk->rng, t);
+        if (appearance) {
+            save_particle_descriptors(trk);
+            appearance = describe_particles(trk, ctr);
+            if (!appearance) {
+                c->lambda_s = 0.0f;
+                c->lambda_m = 1.0f;
+            }
+        }
+        for (t = 0; t < n; t++)
+            gentrack_pso_evaluate(c, t);
+    }
+    return appearance;
+}
+
 /* Stages 1-2: sampling (eq.1) and PSO (eq.2-4) for every live track.
  * Returns 0 when appearance was asked for and the callback failed. */
 static int refine_particles(gentrack_tracker *trk, int appearance, gentrack_counters *ctr, gentrack_stopwatch *sw)
 {
     const gentrack_config *cfg = &trk->cfg;
-    gentrack_tracks *tr = &trk->tracks;
     gentrack_pso_ctx c;
-    const int asked = appearance;
-    uint32_t t, it;
 
     c.cfg = cfg;
-    c.tr = tr;
+    c.tr = &trk->tracks;
     c.p = &trk->particles;
     c.desc_len = cfg->descriptor_len;
     c.chi = gentrack_pso_constriction(cfg->pso_c1, cfg->pso_c2);
-    for (t = 0; t < tr->n; t++) {
-        /* a coasting track's position grows uncertain: its particles spread */
-        const float spread = 1.0f + cfg->coast_spread * (float)tr->unmatched[t] / cfg->frame_rate;
-        gentrack_sample_particles(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], c.p, t, spread);
-    }
+    c.lambda_s = 0.0f;
+    c.lambda_m = 1.0f;
+    sample_all(trk);
     gentrack_lap(sw, GENTRACK_STAGE_SAMPLE);
-    if (appearance) {
-        appearance = describe_particles(trk, ctr);
-        if (appearance)
-            save_particle_descriptors(trk);
-    }
-    /* eq.3 without appearance: lambda_s counts as 0, so f = f_m */
-    c.lambda_s = appearance ? cfg->lambda_s : 0.0f;
-    c.lambda_m = appearance ? cfg->lambda_m : 1.0f;
-    for (t = 0; t < tr->n; t++)
-        gentrack_pso_init(&c, t);
-    for (it = 0; it < cfg->pso_iterations; it++) {
-        for (t = 0; t < tr->n; t++)
-            gentrack_pso_move(&c, &trk->rng, t);
-        if (appearance) {
-            save_particle_descriptors(trk);
-            appearance = describe_particles(trk, ctr);
-            if (!appearance) {
-                c.lambda_s = 0.0f;
-                c.lambda_m = 1.0f;
-            }
-        }
-        for (t = 0; t < tr->n; t++)
-            gentrack_pso_evaluate(&c, t);
-    }
-    return !asked || appearance;
+    if (appearance)
+        return swarm_all_tracks(trk, &c, ctr);
+    swarm_each_track(trk, &c);
+    return 1;
 }
 
 static int describe_detections(gentrack_tracker *trk, gentrack_counters *ctr)

@@ -1105,9 +1105,11 @@ static void test_memory(void **state)
         sz[m] = gentrack_mem_size(&c);
         assert_true(sz[m] > 0);
         /* the documented compile-time bound holds in every mode */
-        assert_true(sz[m] <= GENTRACK_MEM_SIZE_BOUND(256, 512, c.particles, c.history_len, 0, c.image_width,
-                                                     c.image_height, c.grid_cell,
-                                                     m == GENTRACK_ASSOC_GLOBAL ? 512 : 64));
+        assert_true(sz[m] <= (m == GENTRACK_ASSOC_GLOBAL
+                                  ? GENTRACK_MEM_SIZE_BOUND_GLOBAL(256, 512, c.particles, c.history_len, 0,
+                                                                   c.image_width, c.image_height, c.grid_cell)
+                                  : GENTRACK_MEM_SIZE_BOUND(256, 512, c.particles, c.history_len, 0, c.image_width,
+                                                            c.image_height, c.grid_cell, 64)));
     }
     for (m = 0; m < 4; m++)
         print_message("arena bytes, %-9s (256 targets, 512 detections, solver_capacity 64, 1920x1080): %zu%s\n",

@@ -148,8 +148,11 @@ static int fx_setup(void **state)
     f->tr.has_ref = zalloc(FX_T, sizeof(uint8_t));
     f->tr.nei = zalloc((size_t)FX_T * GENTRACK_MAX_NEIGHBOURS, sizeof(uint32_t));
     f->tr.n_nei = zalloc(FX_T, sizeof(uint8_t));
+    f->tr.by_u = zalloc(FX_T, sizeof(uint32_t));
+    f->tr.key_u = zalloc(FX_T, sizeof(float));
 
     f->p.per_target = FX_S;
+    f->p.swarm_per_track = 1; /* every track's swarm state, as with appearance */
     for (k = 0; k < 4; k++) {
         f->p.x[k] = zalloc((size_t)FX_T * FX_S, sizeof(float));
         f->p.vx[k] = zalloc((size_t)FX_T * FX_S, sizeof(float));
@@ -203,6 +206,8 @@ static int fx_teardown(void **state)
     free(f->tr.has_ref);
     free(f->tr.nei);
     free(f->tr.n_nei);
+    free(f->tr.by_u);
+    free(f->tr.key_u);
     for (k = 0; k < 4; k++) {
         free(f->p.x[k]);
         free(f->p.vx[k]);
@@ -492,6 +497,8 @@ static void test_clamp_velocity(void **state)
     assert_feq(v[3], 20.0f);
 }
 
+static void pso_ctx_motion_only(fixture *f, gentrack_pso_ctx *c);
+
 /* Over many seeds, every particle of eq.1 lies in the box the equation
  * allows: V_s = clamp(V + eps_v U_V) with |U_V| < U_V^max, so V_s lies in
  * [clamp(V - eps_v U_V^max), clamp(V + eps_v U_V^max)] (clamp is monotone),
@@ -545,13 +552,30 @@ static void test_sample_bounds_many_seeds(void **state)
                                     (unsigned)seed, (unsigned)s, k, dx, lo[k], hi[k]);
                         fail();
                     }
-                    /* personal best = position, prior = position, PSO velocity 0 */
-                    assert_feq(f->p.bx[k][i], f->p.x[k][i]);
-                    assert_feq(f->p.prev_x[k][i], f->p.x[k][i]);
-                    assert_feq(f->p.vx[k][i], 0.0f);
+                    /* sampling writes positions only; the swarm starts in pso_init */
+                    assert_feq(f->p.bx[k][i], -1.0f);
+                    assert_feq(f->p.prev_x[k][i], -2.0f);
+                    assert_feq(f->p.vx[k][i], 3.0f);
                 }
                 assert_true(f->p.x[2][i] >= GENTRACK_MIN_SIDE);
                 assert_true(f->p.x[3][i] >= GENTRACK_MIN_SIDE);
+            }
+            if (seed == 0) {
+                /* personal best = position, prior = position, PSO velocity 0 */
+                gentrack_pso_ctx c;
+                pso_ctx_motion_only(f, &c);
+                f->tr.n = 2;
+                f->tr.box[1] = X;
+                f->tr.pred[1] = X;
+                gentrack_pso_init(&c, 1);
+                for (s = 0; s < FX_S; s++)
+                    for (k = 0; k < 4; k++) {
+                        const uint32_t i = FX_S + s;
+                        assert_feq(f->p.bx[k][i], f->p.x[k][i]);
+                        assert_feq(f->p.prev_x[k][i], f->p.x[k][i]);
+                        assert_feq(f->p.vx[k][i], 0.0f);
+                    }
+                f->tr.n = 0;
             }
         }
     }
@@ -875,6 +899,66 @@ static void test_find_neighbours_reference(void **state)
     assert_true(full_lists > 0); /* the cap of 8 was exercised */
 }
 
+/* The sorted, windowed search gives exactly the lists of the all-pairs
+ * search in the same float arithmetic (kept here as the reference), on
+ * lattice scenes full of equal distances and with non-finite boxes. */
+static void test_find_neighbours_same_as_all_pairs(void **state)
+{
+    fixture *f = *state;
+    gentrack_tracks *tr = &f->tr;
+    uint64_t rs = 777;
+    int scene, ties = 0;
+    f->cfg.nei_radius = 2.0f;
+    for (scene = 0; scene < 2000; scene++) {
+        uint32_t i, j, k;
+        tr->n = 0;
+        f->next_id = 1;
+        for (i = 0; i < FX_T; i++) {
+            gentrack_box b = box(10.0f * (float)(int)sm_range(&rs, 0, 8), 10.0f * (float)(int)sm_range(&rs, 0, 8),
+                                 sm_range(&rs, 0, 1) < 0.5 ? 6.0f : 8.0f, 8.0f);
+            const double odd = sm_range(&rs, 0, 1);
+            if (odd < 0.03)
+                b.u = NAN;
+            else if (odd < 0.06)
+                b.v = INFINITY;
+            else if (odd < 0.08)
+                b.w = INFINITY; /* eps = inf: every finite track is a neighbour */
+            else if (odd < 0.10)
+                b.u = -INFINITY;
+            add_track(f, i + 1, b, 1, GENTRACK_TRACK_STRONG);
+        }
+        gentrack_find_neighbours(&f->cfg, tr);
+        for (i = 0; i < tr->n; i++) {
+            const gentrack_box *a = &tr->box[i];
+            const float eps = f->cfg.nei_radius * gentrack_box_diag(a);
+            float best[GENTRACK_MAX_NEIGHBOURS];
+            uint32_t want[GENTRACK_MAX_NEIGHBOURS], n = 0;
+            for (j = 0; j < tr->n; j++) {
+                const float du = tr->box[j].u - a->u, dv = tr->box[j].v - a->v;
+                const float d = sqrtf(du * du + dv * dv);
+                if (j == i || !(d < eps))
+                    continue;
+                if (n == GENTRACK_MAX_NEIGHBOURS && d >= best[n - 1])
+                    continue;
+                k = n < GENTRACK_MAX_NEIGHBOURS ? n++ : n - 1;
+                while (k > 0 && best[k - 1] > d) {
+                    best[k] = best[k - 1];
+                    want[k] = want[k - 1];
+                    k--;
+                }
+                if (k > 0 && best[k - 1] == d)
+                    ties++;
+                best[k] = d;
+                want[k] = j;
+            }
+            assert_int_equal(tr->n_nei[i], n);
+            for (k = 0; k < n; k++)
+                assert_int_equal(tr->nei[i * GENTRACK_MAX_NEIGHBOURS + k], want[k]);
+        }
+    }
+    assert_true(ties > 100); /* the scenes did exercise equal distances */
+}
+
 static void pso_ctx_motion_only(fixture *f, gentrack_pso_ctx *c)
 {
     c->cfg = &f->cfg;
@@ -1119,6 +1203,70 @@ static void test_pso_move_and_evaluate(void **state)
 static void test_pso_move_and_evaluate_chunks(void **state)
 {
     check_pso_move_and_evaluate(*state, MOVE_MAX_S);
+}
+
+/* One track's swarm at a time with the swarm state of one track
+ * (swarm_per_track = 0, the motion-only layout) gives bit for bit the
+ * positions and global bests of per-track swarm state, and never touches the
+ * swarm arrays past the first S entries. */
+static void test_pso_shared_swarm_same_result(void **state)
+{
+    fixture *f = *state;
+    gentrack_pso_ctx c;
+    gentrack_lanes rng;
+    const uint32_t S = FX_S, T = 3;
+    float x_ref[4][3 * FX_S];
+    gentrack_box gb_ref[3];
+    float gf_ref[3];
+    uint32_t t, it, i;
+    int mode, k;
+    add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
+    add_track(f, 2, box(125, 105, 30, 40), 1, GENTRACK_TRACK_STRONG);
+    add_track(f, 3, box(400, 300, 50, 120), 1, GENTRACK_TRACK_STRONG);
+    f->tr.vel[0] = 3.0f;
+    f->tr.vel[9] = 1.5f;
+    for (t = 0; t < T; t++) {
+        f->tr.pred[t] = f->tr.box[t];
+        f->tr.pred[t].u += f->tr.vel[4 * t];
+    }
+    gentrack_find_neighbours(&f->cfg, &f->tr);
+    assert_int_equal(f->tr.n_nei[0], 1);
+    pso_ctx_motion_only(f, &c);
+    for (mode = 1; mode >= 0; mode--) {
+        f->p.swarm_per_track = (uint32_t)mode;
+        for (k = 0; k < 4; k++)
+            for (i = S; i < FX_T * S; i++)
+                f->p.bx[k][i] = f->p.vx[k][i] = f->p.prev_x[k][i] = f->p.bfit[i] = 777.0f;
+        gentrack_lanes_seed(&rng, 9u, 0u);
+        for (t = 0; t < T; t++)
+            gentrack_sample_particles(&f->cfg, &rng, &f->tr.box[t], &f->tr.vel[4 * t], &f->p, t, 1.0f);
+        for (t = 0; t < T; t++) {
+            gentrack_pso_init(&c, t);
+            for (it = 0; it < 5; it++) {
+                gentrack_pso_move(&c, &rng, t);
+                gentrack_pso_evaluate(&c, t);
+            }
+        }
+        if (mode == 1) {
+            for (k = 0; k < 4; k++)
+                memcpy(x_ref[k], f->p.x[k], sizeof x_ref[k]);
+            memcpy(gb_ref, f->tr.gbest, sizeof gb_ref);
+            memcpy(gf_ref, f->tr.gbest_fit, sizeof gf_ref);
+            continue;
+        }
+        for (k = 0; k < 4; k++) {
+            assert_memory_equal(x_ref[k], f->p.x[k], sizeof x_ref[k]);
+            for (i = S; i < FX_T * S; i++) {
+                assert_feq(f->p.bx[k][i], 777.0f);
+                assert_feq(f->p.vx[k][i], 777.0f);
+                assert_feq(f->p.prev_x[k][i], 777.0f);
+            }
+        }
+        for (i = S; i < FX_T * S; i++)
+            assert_feq(f->p.bfit[i], 777.0f);
+        assert_memory_equal(gb_ref, f->tr.gbest, sizeof gb_ref);
+        assert_memory_equal(gf_ref, f->tr.gbest_fit, sizeof gf_ref);
+    }
 }
 
 /* The whole refinement of a frame: sample, init, iterate. Personal bests
@@ -2557,12 +2705,14 @@ int main(void)
         cmocka_unit_test(test_cosine),
         FX(test_find_neighbours_hand),
         FX(test_find_neighbours_reference),
+        FX(test_find_neighbours_same_as_all_pairs),
         FX(test_fitness_social_hand),
         FX(test_fitness_eq2_motion_only),
         FX(test_fitness_history_reference),
         FX(test_pso_move_and_evaluate),
         FX(test_pso_move_and_evaluate_chunks),
         FX(test_pso_full_refinement),
+        FX(test_pso_shared_swarm_same_result),
         FX(test_pair_cost_terms),
         FX(test_motion_cost_hand_and_reference),
         FX(test_pair_cost_reference),

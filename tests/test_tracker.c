@@ -225,14 +225,28 @@ static uint32_t pick(uint64_t *s, uint32_t lo, uint32_t hi)
     return lo + (uint32_t)(splitmix(s) % (uint64_t)(hi - lo + 1u));
 }
 
-/* GENTRACK_MEM_SIZE_BOUND is never below the real size, and the size grows
- * with every capacity. */
+/* The compile-time bound for a configuration's capacities. */
+static size_t bound_of(const gentrack_config *c)
+{
+    if (c->assoc_mode == GENTRACK_ASSOC_GLOBAL)
+        return GENTRACK_MEM_SIZE_BOUND_GLOBAL(c->max_targets, c->max_detections, c->particles, c->history_len,
+                                              c->descriptor_len, c->image_width, c->image_height, c->grid_cell);
+    return GENTRACK_MEM_SIZE_BOUND(c->max_targets, c->max_detections, c->particles, c->history_len,
+                                   c->descriptor_len, c->image_width, c->image_height, c->grid_cell,
+                                   gentrack_solver_side(c));
+}
+
+/* GENTRACK_MEM_SIZE_BOUND is never below the real size, is a multiple of 8,
+ * exceeds it by at most the header slack and 16 bytes per sub-object (within
+ * 10% once the arena passes 32 KiB), and the size grows with every capacity. */
 static void test_size_bound_and_monotone(void **state)
 {
+    const size_t slack = (GENTRACK_HEADER_BOUND - 256u) + 16u * 128u;
     uint64_t seed = 12345;
-    int i;
+    double worst = 0.0;
+    int i, tight = 0;
     (void)state;
-    for (i = 0; i < 2000; i++) {
+    for (i = 0; i < 4000; i++) {
         gentrack_config c;
         size_t need, bound;
         gentrack_config_default(&c);
@@ -245,29 +259,37 @@ static void test_size_bound_and_monotone(void **state)
         c.image_width = pick(&seed, 16, 4096);
         c.image_height = pick(&seed, 16, 4096);
         c.grid_cell = pick(&seed, 4, 16);
-        c.solver_capacity = pick(&seed, 1, 512);
+        c.solver_capacity = pick(&seed, 0, 1) ? pick(&seed, 1, 512) : 0;
         c.assoc_mode = pick(&seed, 0, 3);
         if (gentrack_config_validate(&c) != GENTRACK_OK)
             continue; /* grids too large for 16-bit labels */
         need = gentrack_mem_size(&c);
         assert_true(need > 0);
-        bound = GENTRACK_MEM_SIZE_BOUND(c.max_targets, c.max_detections, c.particles, c.history_len,
-                                        c.descriptor_len, c.image_width, c.image_height, c.grid_cell,
-                                        c.assoc_mode == GENTRACK_ASSOC_GLOBAL
-                                            ? (c.max_targets > c.max_detections ? c.max_targets : c.max_detections)
-                                            : c.solver_capacity);
+        bound = bound_of(&c);
         assert_true(bound >= need);
+        assert_true(bound % 8u == 0);
+        assert_true(bound - need <= slack);
+        if (need >= 32768u) {
+            const double over = (double)(bound - need) / (double)need;
+            assert_true(over <= 0.10);
+            worst = over > worst ? over : worst;
+            tight++;
+        }
         c.max_targets++;
         if (c.max_targets <= GENTRACK_MAX_TARGETS_LIMIT)
             assert_true(gentrack_mem_size(&c) >= need);
         c.max_targets--;
-        c.solver_capacity = c.solver_capacity < GENTRACK_SOLVER_LIMIT ? c.solver_capacity + 1 : c.solver_capacity;
+        /* a set solver side that grows (0 means "follow max_targets") */
+        if (c.solver_capacity != 0 && c.solver_capacity < GENTRACK_SOLVER_LIMIT)
+            c.solver_capacity++;
         assert_true(gentrack_mem_size(&c) >= need);
     }
+    assert_true(tight > 1000);
+    print_message("bound over gentrack_mem_size: at most %.2f%% (arenas >= 32 KiB)\n", 100.0 * worst);
 }
 
 /* The bound is a constant expression a static array can use. */
-static uint64_t static_arena[GENTRACK_MEM_SIZE_BOUND(8, 16, 8, 8, 0, 320, 240, 8, 16) / 8];
+static uint64_t static_arena[GENTRACK_MEM_SIZE_BOUND(8, 16, 8, 8, 0, 320, 240, 8, 8) / 8];
 
 static void test_static_arena(void **state)
 {
@@ -282,8 +304,7 @@ static void test_static_arena(void **state)
     c.regression_window = 4;
     c.image_width = 320;
     c.image_height = 240;
-    c.grid_cell = 8;
-    c.solver_capacity = 16;
+    c.grid_cell = 8; /* solver side: min(8, 128) = 8 */
     assert_int_equal(gentrack_init(&trk, &c, static_arena, sizeof(static_arena)), GENTRACK_OK);
     assert_int_equal(gentrack_check(trk), GENTRACK_OK);
 }

@@ -292,24 +292,63 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
  * capacities are the arguments (the weights do not change the size), so
  * firmware can declare a static arena:
  *
- *   static uint64_t arena[GENTRACK_MEM_SIZE_BOUND(32, 64, 16, 16, 0, 640, 480, 8, 64) / 8];
+ *   static uint64_t arena[GENTRACK_MEM_SIZE_BOUND(32, 64, 16, 8, 0, 640, 480, 8, 32) / 8];
  *
  * T max_targets, D max_detections, S particles, H history_len, A descriptor_len,
  * W, HI image size, C grid_cell, K the solver side gentrack_solver_side()
- * gives (solver_capacity, or min(T, GENTRACK_SOLVER_AUTO_MAX) when it is 0),
- * or max(T, D) for GENTRACK_ASSOC_GLOBAL (whose one problem takes every track
- * and detection).
- * The bound holds in every
- * build type (it includes debug guard bytes) and is checked by the tests
- * against gentrack_mem_size() on many configurations.
+ * gives (solver_capacity, or min(T, GENTRACK_SOLVER_AUTO_MAX) when it is 0).
+ * That is for the cluster modes (auto, clustered, region); for
+ * GENTRACK_ASSOC_GLOBAL use GENTRACK_MEM_SIZE_BOUND_GLOBAL (no K: its one
+ * problem takes every track and detection).
+ *
+ * The bound mirrors the layout object by object: with guard bytes (debug
+ * builds) it exceeds gentrack_mem_size() only by the slack of the tracker
+ * header's size (GENTRACK_HEADER_BOUND); without them by 16 bytes per
+ * sub-object as well (about 1.6 KiB; 3% at 32 targets / 640x480). It is
+ * always a multiple of 8, so "/ 8" sizes a uint64_t array exactly. The
+ * tests check it against gentrack_mem_size() on thousands of configurations.
  */
-#define GENTRACK_MEM_SIZE_BOUND(T, D, S, H, A, W, HI, C, K)                                   \
-    ((size_t)(8192u                                                                          \
-     + (size_t)(T) * (768u + 16u * (size_t)(H) + 4u * (size_t)(A) + 8u * (size_t)(K)         \
-                      + (size_t)(S) * (96u + 8u * (size_t)(A)))                              \
-     + (size_t)(D) * (256u + 4u * (size_t)(A))                                               \
-     + (size_t)(K) * (64u + 4u * (size_t)(K))                                                \
-     + (((size_t)(W) + (C) - 1u) / (C) + 2u) * (((size_t)(HI) + (C) - 1u) / (C) + 2u) * 3u))
+#define GENTRACK_MEM_SIZE_BOUND(T, D, S, H, A, W, HI, C, K) \
+    (GENTRACK_SZ_COMMON_(T, D, S, H, A, W, HI, C, K) + GENTRACK_SZ_CLUSTER_(T, D, K))
+#define GENTRACK_MEM_SIZE_BOUND_GLOBAL(T, D, S, H, A, W, HI, C) \
+    (GENTRACK_SZ_COMMON_(T, D, S, H, A, W, HI, C, GENTRACK_SZ_MAX_(T, D)) + 3u * GENTRACK_SZ_OBJ_(4u * ((T) + (D))))
+
+/* Bytes reserved for the tracker header (checked at compile time). */
+#define GENTRACK_HEADER_BOUND 2048u
+
+/* The terms of the bound (not for direct use): one sub-object of n bytes
+ * (rounded up to 8, plus 16 guard bytes), ceil(a / b), max(a, b). */
+#define GENTRACK_SZ_OBJ_(n) ((((size_t)(n) + 7u) & ~(size_t)7u) + 16u)
+#define GENTRACK_SZ_DIV_(a, b) (((size_t)(a) + (size_t)(b) - 1u) / (size_t)(b))
+#define GENTRACK_SZ_MAX_(a, b) ((size_t)(a) > (size_t)(b) ? (size_t)(a) : (size_t)(b))
+/* header, tracks, particles, detections, solver, grid, outputs */
+#define GENTRACK_SZ_COMMON_(T, D, S, H, A, W, HI, C, K)                                                      \
+    (GENTRACK_SZ_OBJ_(GENTRACK_HEADER_BOUND)                                                                 \
+     + 14u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + 5u * GENTRACK_SZ_OBJ_(16u * (size_t)(T))                   \
+     + 5u * GENTRACK_SZ_OBJ_(T) + GENTRACK_SZ_OBJ_(16u * (size_t)(T) * (H)) + GENTRACK_SZ_OBJ_(32u * (size_t)(T)) \
+     + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (A)) : 0u)                                                 \
+     + 4u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S))                                                         \
+     + 13u * GENTRACK_SZ_OBJ_(4u * (size_t)(S) * ((A) ? (size_t)(T) : 1u))                                   \
+     + ((A) ? 2u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S) * (A))                                            \
+              + GENTRACK_SZ_OBJ_(16u * GENTRACK_SZ_MAX_((size_t)(T) * (S), D)) : 0u)                         \
+     + GENTRACK_SZ_OBJ_(16u * (size_t)(D)) + 5u * GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + GENTRACK_SZ_OBJ_(D)    \
+     + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(D) * (A)) : 0u)                                                 \
+     + 3u * GENTRACK_SZ_OBJ_(4u * (size_t)(K)) + GENTRACK_SZ_OBJ_(4u * (size_t)(K) * (K))                    \
+     + GENTRACK_SZ_OBJ_(28u * (size_t)(K))                                                                   \
+     + GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_DIV_(HI, C) * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(W, C), 32u))         \
+     + GENTRACK_SZ_OBJ_(2u * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(W, C), 2u) * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(HI, C), 2u)) \
+     + GENTRACK_SZ_OBJ_(2u * (GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(W, C), 2u)                                   \
+                              * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(HI, C), 2u) + 1u))                         \
+     + GENTRACK_SZ_OBJ_((size_t)(T) * sizeof(gentrack_track))                                                \
+     + GENTRACK_SZ_OBJ_(5u * (size_t)(T) * sizeof(gentrack_event)))
+/* sparse pairs, their solver rows, the cluster tables */
+#define GENTRACK_SZ_CLUSTER_(T, D, K)                                                                         \
+    (GENTRACK_SZ_OBJ_(8u * (size_t)(T) * (K)) + 3u * GENTRACK_SZ_OBJ_(4u * ((size_t)(T) + 1u))               \
+     + 2u * GENTRACK_SZ_OBJ_(4u * (size_t)(K)) + 4u * GENTRACK_SZ_OBJ_(32u * (size_t)(D))                    \
+     + GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + 3u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + GENTRACK_SZ_OBJ_(D)    \
+     + GENTRACK_SZ_OBJ_(16u * (size_t)(T)) + GENTRACK_SZ_OBJ_(T)                                            \
+     + 2u * GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_MAX_(2u * (size_t)(T), 256u))                                  \
+     + GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_MAX_(T, D)) + GENTRACK_SZ_OBJ_((size_t)(T) * sizeof(gentrack_cluster)))
 
 /* The tracker. Opaque: it lives inside the caller's arena. */
 typedef struct gentrack_tracker gentrack_tracker;

@@ -1,0 +1,39 @@
+#include "sort.h"
+
+static int before(const float *key, uint32_t a, uint32_t b)
+{
+    return key[a] < key[b] || (key[a] == key[b] && a < b);
+}
+
+static void sift(uint32_t *idx, uint32_t n, uint32_t i, const float *key)
+{
+    for (;;) {
+        uint32_t l = 2u * i + 1u, r = l + 1u, m = i, t;
+        if (l < n && before(key, idx[m], idx[l]))
+            m = l;
+        if (r < n && before(key, idx[m], idx[r]))
+            m = r;
+        if (m == i)
+            return;
+        t = idx[i];
+        idx[i] = idx[m];
+        idx[m] = t;
+        i = m;
+    }
+}
+
+void gentrack_sort_by_key(uint32_t *idx, uint32_t n, const float *key)
+{
+    uint32_t i, t;
+    if (n < 2)
+        return;
+    for (i = n / 2u; i-- > 0;)
+        sift(idx, n, i, key);
+    for (i = n - 1u; i > 0; i--) {
+        t = idx[0];
+        idx[0] = idx[i];
+        idx[i] = t;
+        sift(idx, i, 0, key);
+    }
+}
+

@@ -1,0 +1,16 @@
+/* Index sort by a float key, shared by the neighbour search and the
+ * cluster stage. */
+#ifndef GENTRACK_SORT_H
+#define GENTRACK_SORT_H
+
+#include <stdint.h>
+
+/*
+ * Sorts idx[0..n) by key[idx[i]] ascending, equal keys by index ascending,
+ * so the order is total for non-NaN keys and does not depend on the input
+ * order. Heapsort: in place, O(n log n), no recursion, no allocation. NaN
+ * keys give some order but break nothing; callers that care map them first.
+ */
+void gentrack_sort_by_key(uint32_t *idx, uint32_t n, const float *key);
+
+#endif
