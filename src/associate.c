@@ -28,12 +28,27 @@ static void uf_union(uint32_t *uf, uint32_t a, uint32_t b)
         uf[a] = b;
 }
 
-/* A track coasting past max_coast_s (kept for re-identification) takes no
- * part in the association. */
-static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
-                        const gentrack_box *det)
+/* A track takes part in the association when its prediction is a valid box
+ * and it has not coasted past max_coast_s (such a track is only kept for
+ * re-identification). */
+static int track_takes_part(const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t)
 {
-    return tr->unmatched[t] < coast_frames && gentrack_pair_valid(cfg, &tr->pred[t], det);
+    return tr->unmatched[t] < coast_frames && gentrack_box_valid(&tr->pred[t]);
+}
+
+/* eq.12 for one pair, r the detection's mask radius. */
+static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
+                        const gentrack_box *det, float r)
+{
+    return track_takes_part(tr, coast_frames, t) && gentrack_pair_within(cfg, &tr->pred[t], det, r);
+}
+
+/* The eq.12 radius of every detection, once per frame. */
+static void mask_radii(const gentrack_config *cfg, const gentrack_dets *d, float *r)
+{
+    uint32_t k;
+    for (k = 0; k < d->n; k++)
+        r[k] = gentrack_mask_radius(cfg, &d->box[k]);
 }
 
 /* eq.5, plus the appearance term when the track has a reference descriptor
@@ -79,10 +94,11 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
         return; /* unreachable: global mode sizes the solver for max(T, D) */
     for (i = 0; i < nr; i++) {
         const uint32_t t = sc->rows[i];
+        const int part = track_takes_part(tr, coast_frames, t);
         float *row = &sc->cost[(size_t)i * nc];
         for (j = 0; j < nc; j++) {
             const uint32_t k = sc->cols[j];
-            if (pair_allowed(cfg, tr, coast_frames, t, &d->box[k])) {
+            if (part && gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], sc->det_r[k])) {
                 row[j] = match_cost(cfg, p, tr, d, t, k);
                 ctr->cost_evaluations++;
             } else {
@@ -124,10 +140,14 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
         sc->next[i] = UINT32_MAX;
     }
     /* eq.12 mask: one cheap centre-distance test per pair */
-    for (i = 0; i < T; i++)
+    mask_radii(cfg, d, sc->det_r);
+    for (i = 0; i < T; i++) {
+        if (!track_takes_part(tr, coast_frames, i))
+            continue;
         for (j = 0; j < D; j++)
-            if (pair_allowed(cfg, tr, coast_frames, i, &d->box[j]))
+            if (gentrack_pair_within(cfg, &tr->pred[i], &d->box[j], sc->det_r[j]))
                 uf_union(sc->uf, i, T + j);
+    }
     ctr->mask_tests += T * D;
     /* chain members of each component, in index order, from its root */
     for (i = N; i-- > 0;) {
@@ -156,9 +176,11 @@ static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr,
         ctr->mask_tests += nr * nc;
         for (a = 0; a < nr; a++) {
             const uint32_t t = rows[a];
+            if (!track_takes_part(tr, coast_frames, t))
+                continue;
             for (b = 0; b < nc; b++) {
                 const uint32_t k = cols[b];
-                if (!pair_allowed(cfg, tr, coast_frames, t, &d->box[k]))
+                if (!gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], sc->det_r[k]))
                     continue;
                 sc->pairs[n].row = (uint16_t)a;
                 sc->pairs[n].col = (uint16_t)b;
@@ -267,6 +289,7 @@ void gentrack_associate_costs(const gentrack_config *cfg, gentrack_tracks *tr, c
         tr->det[i] = -1;
     for (j = 0; j < d->n; j++)
         d->track[j] = -1;
+    mask_radii(cfg, d, sc->det_r);
     cluster_costs(cfg, tr, p, d, cl, sc, ctr);
     resolve_shared(cfg, d, cl, sc);
 }
@@ -342,14 +365,15 @@ void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, 
  * detection k, among those whose pair the mask allows and whose eq.5 cost is
  * within the ceiling; -1 when none reaches min_iou. */
 static int32_t best_leftover_track(const gentrack_config *cfg, const gentrack_tracks *tr, const gentrack_particles *p,
-                                   const gentrack_dets *d, uint32_t coast_frames, uint32_t k, float min_iou)
+                                   const gentrack_dets *d, const float *r, uint32_t coast_frames, uint32_t k,
+                                   float min_iou)
 {
     int32_t best = -1;
     float bi = min_iou;
     uint32_t t;
     for (t = 0; t < tr->n; t++) {
         float iou;
-        if (tr->det[t] >= 0 || !pair_allowed(cfg, tr, coast_frames, t, &d->box[k]))
+        if (tr->det[t] >= 0 || !pair_allowed(cfg, tr, coast_frames, t, &d->box[k], r[k]))
             continue;
         iou = gentrack_box_iou(&tr->pred[t], &d->box[k]);
         if (iou >= bi && gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]) <= cfg->cost_ceiling) {
@@ -362,7 +386,7 @@ static int32_t best_leftover_track(const gentrack_config *cfg, const gentrack_tr
 }
 
 void gentrack_associate_leftovers(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
-                                  gentrack_dets *d, gentrack_counters *ctr)
+                                  gentrack_dets *d, const float *r, gentrack_counters *ctr)
 {
     const uint32_t coast_frames = gentrack_coast_frames(cfg);
     const float min_iou = 0.5f;
@@ -373,12 +397,12 @@ void gentrack_associate_leftovers(const gentrack_config *cfg, gentrack_tracks *t
         int mutual = 1;
         if (d->track[k] >= 0)
             continue;
-        t = best_leftover_track(cfg, tr, p, d, coast_frames, k, min_iou);
+        t = best_leftover_track(cfg, tr, p, d, r, coast_frames, k, min_iou);
         if (t < 0)
             continue;
         /* the detection must be the track's best leftover as well */
         for (j = 0; j < d->n && mutual; j++)
-            if (j != k && d->track[j] < 0 && pair_allowed(cfg, tr, coast_frames, (uint32_t)t, &d->box[j]) &&
+            if (j != k && d->track[j] < 0 && pair_allowed(cfg, tr, coast_frames, (uint32_t)t, &d->box[j], r[j]) &&
                 gentrack_box_iou(&tr->pred[t], &d->box[j]) > gentrack_box_iou(&tr->pred[t], &d->box[k]))
                 mutual = 0;
         if (!mutual)

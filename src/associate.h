@@ -29,6 +29,7 @@ typedef struct gentrack_assoc_scratch {
     uint32_t *cols;         /* local detection indices, K */
     int32_t *row_to_col;    /* K */
     float *cost;            /* K * K */
+    float *det_r;           /* D: eq.12 radius of each detection this frame */
     void *ws;               /* solver workspace for K x K */
     size_t ws_size;
     uint32_t K;             /* largest problem side: solver_capacity, or max(T, D) in global mode */
@@ -75,9 +76,10 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
  * (each the other's best such partner) and whose eq.5 cost is within the
  * ceiling, are matched. Appearance decides between candidates; it does not
  * keep a track from the only detection it clearly sits on (a bad descriptor
- * would otherwise leave the track coasting and start a duplicate).
+ * would otherwise leave the track coasting and start a duplicate). r holds
+ * the detections' eq.12 radii (the association stage left them in det_r).
  */
 void gentrack_associate_leftovers(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
-                                  gentrack_dets *d, gentrack_counters *ctr);
+                                  gentrack_dets *d, const float *r, gentrack_counters *ctr);
 
 #endif

@@ -196,6 +196,56 @@ static void map_group(gentrack_clusters *c, const gentrack_tracks *tr, uint32_t 
         add_det_cluster(c, k, best, ctr);
 }
 
+/* The tracks that marked cells, by their first cell column (by_x), and the
+ * widest marked rectangle, for labels_meeting. */
+static void order_by_cells(gentrack_clusters *c, uint32_t T)
+{
+    uint32_t t, n = 0, w = 0;
+    for (t = 0; t < T; t++) {
+        const gentrack_cell_rect *r = &c->cells[t];
+        if (r->x0 > r->x1)
+            continue;
+        c->by_x[n++] = t;
+        c->coord[t] = (float)r->x0; /* exact: columns < 2^24 */
+        if ((uint32_t)(r->x1 - r->x0) > w)
+            w = (uint32_t)(r->x1 - r->x0);
+    }
+    gentrack_sort_by_key(c->by_x, n, c->coord);
+    c->n_by_x = n;
+    c->max_cells_w = w;
+}
+
+/*
+ * The grid labels a detection's cells dr meet, smallest first, at most
+ * GENTRACK_MAX_DET_CLUSTERS (*trunc when there were more). The occupied
+ * cells are exactly the union of the tracks' marked rectangles and each
+ * rectangle lies in one component (the label of its track's centre), so the
+ * labels are those of the tracks whose rectangle meets dr: the same set a
+ * scan of dr's cells would find, from a window of the tracks ordered by
+ * column instead of every cell of dr.
+ */
+static uint32_t labels_meeting(const gentrack_clusters *c, const gentrack_cell_rect *dr, uint16_t *labs, int *trunc)
+{
+    const uint32_t lo_x = dr->x0 > c->max_cells_w ? dr->x0 - c->max_cells_w : 0u;
+    uint32_t lo = 0, hi = c->n_by_x, n = 0, i;
+    while (lo < hi) { /* first track whose rectangle starts at or after lo_x */
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (c->cells[c->by_x[mid]].x0 < lo_x)
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    for (i = lo; i < c->n_by_x; i++) {
+        const uint32_t t = c->by_x[i];
+        const gentrack_cell_rect *r = &c->cells[t];
+        if (r->x0 > dr->x1)
+            break;
+        if (r->x1 >= dr->x0 && r->y0 <= dr->y1 && r->y1 >= dr->y0 && c->trk_label[t] > 0)
+            gentrack_label_set_insert(labs, &n, GENTRACK_MAX_DET_CLUSTERS, (uint16_t)c->trk_label[t], trunc);
+    }
+    return n;
+}
+
 void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, const gentrack_tracks *tr,
                             uint32_t *track_cluster, const gentrack_dets *d, gentrack_clusters *c,
                             gentrack_counters *ctr)
@@ -226,8 +276,13 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
      * or its region tile */
     if (!region) {
         gentrack_grid_clear(grid);
-        for (t = 0; t < T; t++)
-            (void)gentrack_grid_mark_box(grid, &tr->box[t], cfg->grid_inflate);
+        for (t = 0; t < T; t++) {
+            gentrack_cell_rect *r = &c->cells[t];
+            if (gentrack_grid_mark_box_cells(grid, &tr->box[t], cfg->grid_inflate, r) == 0) {
+                r->x0 = 1; /* marked nothing: an empty rectangle */
+                r->x1 = 0;
+            }
+        }
         L = gentrack_grid_label(grid);
     }
     for (t = 0; t < T; t++) {
@@ -240,6 +295,7 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
         } else {
             const uint32_t lab = gentrack_grid_label_at(grid, x, y);
             c->key[t] = lab > 0 ? lab - 1u : L + orphans++;
+            c->trk_label[t] = lab;
         }
     }
     groups = region ? tiles : L + orphans;
@@ -306,6 +362,8 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
 
     /* detections: every cluster whose region, expanded by half the
      * detection's size, holds its centre, i.e. whose region meets its box */
+    if (!region)
+        order_by_cells(c, T);
     for (k = 0; k < d->n; k++) {
         const gentrack_box *x = &d->box[k];
         const float x0 = x->u - 0.5f * x->w, x1 = x->u + 0.5f * x->w;
@@ -323,8 +381,8 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
         } else {
             uint16_t labs[GENTRACK_MAX_DET_CLUSTERS];
             int trunc = 0;
-            const uint32_t nl =
-                gentrack_grid_labels_in_rect(grid, x0, y0, x1, y1, labs, GENTRACK_MAX_DET_CLUSTERS, &trunc);
+            gentrack_cell_rect dr;
+            const uint32_t nl = gentrack_grid_cells_in(grid, x0, y0, x1, y1, &dr) ? labels_meeting(c, &dr, labs, &trunc) : 0u;
             if (trunc)
                 ctr->solver_overflows++;
             for (i = 0; i < nl; i++)

@@ -35,6 +35,11 @@ typedef struct gentrack_clusters {
     uint32_t *first_part;       /* per group (grid label - 1, orphan or region tile): first cluster */
     uint32_t *n_parts;          /* per group: clusters made from it */
     uint32_t *key;              /* scratch, cap: group of each track */
+    gentrack_cell_rect *cells;  /* scratch, cap: grid cells each track marked (x0 > x1: none) */
+    uint32_t *trk_label;        /* scratch, cap: grid label at each track's centre (0: none) */
+    uint32_t *by_x;             /* scratch, cap: tracks that marked cells, by first column */
+    uint32_t n_by_x;            /* entries of by_x this frame */
+    uint32_t max_cells_w;       /* widest marked rectangle this frame, in columns - 1 */
     float *coord;               /* scratch, max(cap, max_detections): sort keys */
     gentrack_cluster *out;      /* cap: per-cluster summaries for the result */
 } gentrack_clusters;

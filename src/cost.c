@@ -12,20 +12,28 @@ float gentrack_appearance_cost(const gentrack_config *cfg, const float *ref, con
     return cfg->appearance_weight * (d < 1.0f ? d : 1.0f);
 }
 
-int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det)
+float gentrack_mask_radius(const gentrack_config *cfg, const gentrack_box *det)
 {
-    const float r = cfg->lambda_D * gentrack_box_diag(det);
+    return cfg->lambda_D * gentrack_box_diag(det);
+}
+
+int gentrack_pair_within(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det, float r)
+{
     const float g = cfg->size_gate;
-    if (!gentrack_box_valid(track) || !(r > 0.0f))
-        return 0;
+    if (!(r > 0.0f))
+        return 0; /* also every invalid detection: its diagonal is 0 */
     /* size gate: people do not change height by a large factor between two
      * frames; a box much taller or shorter is someone else (or several) */
     if (g > 0.0f && (det->h > g * track->h || track->h > g * det->h))
         return 0;
     /* the overflow-safe distance: squared distances of absurd (finite) boxes
-     * would overflow to inf <= inf or underflow to 0 <= 0; invalid boxes
-     * give r = 0 or an infinite distance and fail */
-    return gentrack_box_center_dist(track, det) <= r;
+     * would overflow to inf <= inf or underflow to 0 <= 0 */
+    return gentrack_hypotf(det->u - track->u, det->v - track->v) <= r;
+}
+
+int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det)
+{
+    return gentrack_box_valid(track) && gentrack_pair_within(cfg, track, det, gentrack_mask_radius(cfg, det));
 }
 
 float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *particle, const gentrack_box *det)

@@ -11,6 +11,14 @@
  * The reference is the track's prediction for this frame. */
 int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det);
 
+/* The two halves of gentrack_pair_valid, for a mask over many pairs: the
+ * detection's radius lambda_D * diagonal (0 for an invalid detection),
+ * computed once per detection, and the test of one pair given that radius
+ * and a track box the caller has checked with gentrack_box_valid. Together
+ * they give exactly gentrack_pair_valid. */
+float gentrack_mask_radius(const gentrack_config *cfg, const gentrack_box *det);
+int gentrack_pair_within(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det, float r);
+
 /* eq.6: C_m = sigma_u * (1 - IoU_comb) + sigma_d * C_d, in [0, 1]. */
 float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *particle, const gentrack_box *det);
 

@@ -23,24 +23,6 @@ static float max_f(float a, float b) { return a > b ? a : b; }
 /* Finite test by comparison: false for NaN and both infinities. */
 static int finite_f(float x) { return fabsf(x) <= FLT_MAX; }
 
-/* sqrt(x^2 + y^2) without spurious overflow or underflow. */
-static float hypot_f(float x, float y)
-{
-    float m, n, r;
-
-    x = fabsf(x);
-    y = fabsf(y);
-    m = max_f(x, y);
-    n = min_f(x, y);
-    /* squares stay normal and finite in this window: the short path */
-    if (m > 0x1p-60f && m < 0x1p60f)
-        return sqrtf(x * x + y * y);
-    if (m == 0.0f || !finite_f(m))
-        return m;
-    r = n / m;
-    return m * sqrtf(1.0f + r * r);
-}
-
 int gentrack_box_valid(const gentrack_box *b)
 {
     return b != NULL && finite_f(b->u) && finite_f(b->v) && finite_f(b->w) &&
@@ -155,7 +137,7 @@ float gentrack_box_center_dist(const gentrack_box *a, const gentrack_box *b)
     if (!gentrack_box_valid(a) || !gentrack_box_valid(b))
         return INFINITY;
     /* a difference that overflows is a distance above FLT_MAX: inf is right */
-    return hypot_f(b->u - a->u, b->v - a->v);
+    return gentrack_hypotf(b->u - a->u, b->v - a->v);
 }
 
 /* C_d of eq.6: |c_a - c_b| / ((diag_a + diag_b) / 2), clamped to [0, 1]. */
@@ -183,8 +165,8 @@ float gentrack_box_dist_cost(const gentrack_box *a, const gentrack_box *b)
     m = max_f(max_f(max_f(fabsf(du), fabsf(dv)), max_f(wa, ha)), max_f(wb, hb));
     if (!(m > 0.0f))
         return 1.0f; /* unreachable for valid boxes; keeps the result defined */
-    dist = hypot_f(du / m, dv / m);
-    mean = 0.5f * (hypot_f(wa / m, ha / m) + hypot_f(wb / m, hb / m));
+    dist = gentrack_hypotf(du / m, dv / m);
+    mean = 0.5f * (gentrack_hypotf(wa / m, ha / m) + gentrack_hypotf(wb / m, hb / m));
     if (!(mean > 0.0f))
         return 1.0f; /* both boxes vanish next to their distance */
     r = dist / mean;
@@ -197,5 +179,5 @@ float gentrack_box_diag(const gentrack_box *b)
 {
     if (!gentrack_box_valid(b))
         return 0.0f;
-    return hypot_f(b->w, b->h); /* inf when the diagonal exceeds FLT_MAX */
+    return gentrack_hypotf(b->w, b->h); /* inf when the diagonal exceeds FLT_MAX */
 }

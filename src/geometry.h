@@ -6,9 +6,31 @@
 #ifndef GENTRACK_GEOMETRY_H
 #define GENTRACK_GEOMETRY_H
 
+#include <float.h>
+#include <math.h>
+
 typedef struct gentrack_box {
     float u, v, w, h;
 } gentrack_box;
+
+/* sqrt(x^2 + y^2) without spurious overflow or underflow: the plain formula
+ * where the squares stay normal and finite, a scaled one outside. Inline, as
+ * the eq.12 mask calls it once per pair. */
+static inline float gentrack_hypotf(float x, float y)
+{
+    float m, n, r;
+
+    x = fabsf(x);
+    y = fabsf(y);
+    m = x > y ? x : y;
+    n = x < y ? x : y;
+    if (m > 0x1p-60f && m < 0x1p60f)
+        return sqrtf(x * x + y * y);
+    if (m == 0.0f || !(m <= FLT_MAX))
+        return m;
+    r = n / m;
+    return m * sqrtf(1.0f + r * r);
+}
 
 /* 1 when finite with positive size, else 0. */
 int gentrack_box_valid(const gentrack_box *b);

@@ -224,6 +224,12 @@ void gentrack_grid_clear(gentrack_grid *g)
 
 uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float inflate)
 {
+    return gentrack_grid_mark_box_cells(g, b, inflate, NULL);
+}
+
+uint32_t gentrack_grid_mark_box_cells(gentrack_grid *g, const gentrack_box *b, float inflate,
+                                      gentrack_cell_rect *cells)
+{
     float hw, hh, x_lo, x_hi, y_lo, y_hi;
     uint32_t x0, x1, y0, y1, y, wa, wb, i;
     uint32_t lo_mask, hi_mask;
@@ -247,6 +253,13 @@ uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float i
     if (!cell_span(x_lo, x_hi, g->img_w, g->cell, g->cols, &x0, &x1) ||
         !cell_span(y_lo, y_hi, g->img_h, g->cell, g->rows, &y0, &y1))
         return 0;
+    if (cells != NULL) {
+        /* cols, rows <= GENTRACK_IMAGE_LIMIT (validated), so they fit */
+        cells->x0 = (uint16_t)x0;
+        cells->y0 = (uint16_t)y0;
+        cells->x1 = (uint16_t)x1;
+        cells->y1 = (uint16_t)y1;
+    }
     /* eq.11 rasterised: the same run of bits in every row, set a word at a time */
     wa = x0 >> 5;
     wb = x1 >> 5;
@@ -433,9 +446,24 @@ uint32_t gentrack_grid_label_at(const gentrack_grid *g, float px, float py)
     return gentrack_grid_label_cell(g, x0, y0);
 }
 
-/* Inserts v into the sorted set out[0..*n). When the set is full, keeps the
- * cap smallest labels and reports the loss. */
-static void insert_label(uint16_t *out, uint32_t *n, uint32_t cap, uint16_t v, int *trunc)
+int gentrack_grid_cells_in(const gentrack_grid *g, float x0, float y0, float x1, float y1,
+                           gentrack_cell_rect *cells)
+{
+    uint32_t cx0, cx1, cy0, cy1;
+
+    if (!bits_ok(g) || cells == NULL || !isfinite(x0) || !isfinite(y0) || !isfinite(x1) || !isfinite(y1))
+        return 0;
+    if (!cell_span(x0, x1, g->img_w, g->cell, g->cols, &cx0, &cx1) ||
+        !cell_span(y0, y1, g->img_h, g->cell, g->rows, &cy0, &cy1))
+        return 0;
+    cells->x0 = (uint16_t)cx0;
+    cells->y0 = (uint16_t)cy0;
+    cells->x1 = (uint16_t)cx1;
+    cells->y1 = (uint16_t)cy1;
+    return 1;
+}
+
+void gentrack_label_set_insert(uint16_t *out, uint32_t *n, uint32_t cap, uint16_t v, int *trunc)
 {
     uint32_t lo = 0, hi = *n, k;
 
@@ -489,7 +517,7 @@ uint32_t gentrack_grid_labels_in_rect(const gentrack_grid *g, float x0, float y0
             s = next_clear(&r, s);
             v = run_label(g, y, s);
             if (v != 0)
-                insert_label(out, &n, cap, (uint16_t)v, &trunc);
+                gentrack_label_set_insert(out, &n, cap, (uint16_t)v, &trunc);
             if (s >= g->cols)
                 break;
         }

@@ -69,6 +69,26 @@ void gentrack_grid_clear(gentrack_grid *g);
  */
 uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float inflate);
 
+/* Cells of a grid, inclusive: x0..x1, y0..y1. */
+typedef struct gentrack_cell_rect {
+    uint16_t x0, y0, x1, y1;
+} gentrack_cell_rect;
+
+/* gentrack_grid_mark_box that also gives the cells it marked (cells may be
+ * NULL; left alone when nothing is marked). */
+uint32_t gentrack_grid_mark_box_cells(gentrack_grid *g, const gentrack_box *b, float inflate,
+                                      gentrack_cell_rect *cells);
+
+/* The cells a pixel rectangle [x0, x1] x [y0, y1] meets, clipped to the
+ * image, by the same rule as mark_box; 0 when it meets none or a value is
+ * not finite. */
+int gentrack_grid_cells_in(const gentrack_grid *g, float x0, float y0, float x1, float y1,
+                           gentrack_cell_rect *cells);
+
+/* Inserts v into the sorted label set out[0..*n) (no duplicates). When the
+ * set already holds cap labels, keeps the cap smallest and sets *trunc. */
+void gentrack_label_set_insert(uint16_t *out, uint32_t *n, uint32_t cap, uint16_t v, int *trunc);
+
 /* Sets or reads one cell (out of range: ignored / 0). */
 void gentrack_grid_set(gentrack_grid *g, uint32_t x, uint32_t y);
 int gentrack_grid_get(const gentrack_grid *g, uint32_t x, uint32_t y);

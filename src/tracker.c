@@ -15,7 +15,9 @@
 /* GENTRACK_MEM_SIZE_BOUND (gentrack.h) spells the layout below out with
  * literal sizes; these fail to compile when the two drift apart. */
 typedef char bound_header[sizeof(gentrack_tracker) <= GENTRACK_HEADER_BOUND ? 1 : -1];
-typedef char bound_box[sizeof(gentrack_box) == 16 && sizeof(gentrack_pair) == 8 ? 1 : -1];
+typedef char bound_box[sizeof(gentrack_box) == 16 && sizeof(gentrack_pair) == 8 && sizeof(gentrack_cell_rect) == 8
+                            ? 1
+                            : -1];
 typedef char bound_neighbours[GENTRACK_MAX_NEIGHBOURS == 8u ? 1 : -1];
 typedef char bound_det_clusters[GENTRACK_MAX_DET_CLUSTERS == 8u ? 1 : -1];
 typedef char bound_groups[GENTRACK_CLUSTER_GROUPS(1u) == 256u && GENTRACK_CLUSTER_GROUPS(200u) == 400u ? 1 : -1];
@@ -116,6 +118,7 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     as->cols = GENTRACK_TAKE(l, uint32_t, KA);
     as->row_to_col = GENTRACK_TAKE(l, int32_t, KA);
     as->cost = GENTRACK_TAKE(l, float, KA * KA);
+    as->det_r = GENTRACK_TAKE(l, float, D);
     if (ws_size == 0)
         l->overflow = 1;
     as->ws = gentrack_layout_take(l, ws_size, 1);
@@ -142,6 +145,9 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     cl->first_part = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
     cl->n_parts = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
     cl->key = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    cl->cells = global ? NULL : GENTRACK_TAKE(l, gentrack_cell_rect, T);
+    cl->trk_label = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    cl->by_x = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
     cl->coord = global ? NULL : GENTRACK_TAKE(l, float, T > D ? T : D);
     cl->out = global ? NULL : GENTRACK_TAKE(l, gentrack_cluster, T);
 
@@ -256,6 +262,8 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
     expect.tracks.n = trk->tracks.n;
     expect.dets.n = trk->dets.n;
     expect.clusters.n = trk->clusters.n;
+    expect.clusters.n_by_x = trk->clusters.n_by_x;
+    expect.clusters.max_cells_w = trk->clusters.max_cells_w;
     if (memcmp(&expect.tracks, &trk->tracks, sizeof(expect.tracks)) != 0 ||
         memcmp(&expect.particles, &trk->particles, sizeof(expect.particles)) != 0 ||
         memcmp(&expect.dets, &trk->dets, sizeof(expect.dets)) != 0 ||
@@ -612,7 +620,7 @@ gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gent
         n_clusters = trk->clusters.n;
     }
     if (det_app && cfg->appearance_weight > 0.0f)
-        gentrack_associate_leftovers(cfg, &trk->tracks, &trk->particles, &trk->dets, &ctr);
+        gentrack_associate_leftovers(cfg, &trk->tracks, &trk->particles, &trk->dets, trk->assoc.det_r, &ctr);
     gentrack_lap(&sw, GENTRACK_STAGE_ASSIGN);
 
     uc.cfg = cfg;

@@ -1398,6 +1398,73 @@ static void test_edge_empty(void **state)
 
 /* 60 walkers packed in 640x480 form one grid cluster far beyond a solver
  * of 8: it is split, no part exceeds 8 tracks, and tracking goes on. */
+/* The clusters each detection is given equal the ones a scan of the grid
+ * cells under the detection finds (gentrack_grid_labels_in_rect on the
+ * frame's labelled grid): the window over the tracks' marked rectangles that
+ * cluster.c uses finds the same labels. Random scenes with people entering
+ * and leaving at the borders, boxes partly outside the image, two cell
+ * sizes; groups are never split here (solver side 96). */
+static void test_det_clusters_match_grid_scan(void **state)
+{
+    uint32_t cell, f, k, i, g, checked = 0, shared = 0;
+    (void)state;
+    for (cell = 4; cell <= 16; cell += 12) {
+        gentrack_config cfg = cfg_step(GENTRACK_ASSOC_CLUSTERED);
+        scene_params p;
+        static scene sc;
+        gentrack_detection d[SCENE_MAX_DETS];
+        stepper *sp;
+        uint32_t nd;
+        cfg.grid_cell = cell;
+        cfg.solver_capacity = 96;
+        sp = sp_open(&cfg);
+        scene_params_default(&p);
+        p.fp_prob = 0.1f;
+        scene_init(&sc, 0x5eedu + cell, &p);
+        scene_add_random(&sc, 50, 0.8f, 60);
+        for (f = 0; f < 60; f++) {
+            const gentrack_clusters *cl = &sp->trk->clusters;
+            const gentrack_grid *gr = &sp->trk->grid;
+            uint8_t label_cluster[SP_MAX_T];
+            scene_frame(&sc, f, d, &nd, NULL, NULL);
+            (void)sp_step(sp, d, nd);
+            memset(label_cluster, 0, sizeof label_cluster);
+            for (g = 0; g < gr->n_labels; g++) {
+                assert_true(cl->n_parts[g] <= 1u); /* no split */
+                if (cl->n_parts[g] == 1u)
+                    label_cluster[cl->first_part[g]] = 1;
+            }
+            for (k = 0; k < sp->trk->dets.n; k++) {
+                const gentrack_box *x = &sp->trk->dets.box[k];
+                uint16_t labs[GENTRACK_MAX_DET_CLUSTERS];
+                uint32_t want[GENTRACK_MAX_DET_CLUSTERS], got[GENTRACK_MAX_DET_CLUSTERS];
+                uint32_t nw = 0, ng = 0, nl;
+                int trunc = 0;
+                nl = gentrack_grid_labels_in_rect(gr, x->u - 0.5f * x->w, x->v - 0.5f * x->h, x->u + 0.5f * x->w,
+                                                  x->v + 0.5f * x->h, labs, GENTRACK_MAX_DET_CLUSTERS, &trunc);
+                for (i = 0; i < nl; i++)
+                    if (cl->n_parts[labs[i] - 1u] == 1u)
+                        want[nw++] = cl->first_part[labs[i] - 1u];
+                for (i = 0; i < cl->det_ncl[k]; i++) {
+                    const uint32_t c = cl->det_cl[(size_t)k * GENTRACK_MAX_DET_CLUSTERS + i];
+                    if (label_cluster[c])
+                        got[ng++] = c; /* orphans' clusters are not from the grid */
+                }
+                assert_int_equal(ng, nw);
+                for (i = 0; i < nw; i++)
+                    assert_int_equal(got[i], want[i]);
+                checked++;
+                shared += nw > 1;
+            }
+        }
+        sp_close(sp);
+    }
+    print_message("detection clusters against the grid scan: %u detections, %u in several clusters\n",
+                  (unsigned)checked, (unsigned)shared);
+    assert_true(checked > 2000);
+    assert_true(shared > 10);
+}
+
 static void test_edge_giant_cluster(void **state)
 {
     uint32_t m, f, i, j;
@@ -1933,6 +2000,7 @@ int main(void)
         cmocka_unit_test_teardown(test_counters, teardown),
         cmocka_unit_test_teardown(test_memory, teardown),
         cmocka_unit_test_teardown(test_edge_empty, teardown),
+        cmocka_unit_test_teardown(test_det_clusters_match_grid_scan, teardown),
         cmocka_unit_test_teardown(test_edge_giant_cluster, teardown),
         cmocka_unit_test_teardown(test_edge_all_shared, teardown),
         cmocka_unit_test_teardown(test_edge_outside_clusters, teardown),

@@ -331,7 +331,7 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
      + 13u * GENTRACK_SZ_OBJ_(4u * (size_t)(S) * ((A) ? (size_t)(T) : 1u))                                   \
      + ((A) ? 2u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S) * (A))                                            \
               + GENTRACK_SZ_OBJ_(16u * GENTRACK_SZ_MAX_((size_t)(T) * (S), D)) : 0u)                         \
-     + GENTRACK_SZ_OBJ_(16u * (size_t)(D)) + 5u * GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + GENTRACK_SZ_OBJ_(D)    \
+     + GENTRACK_SZ_OBJ_(16u * (size_t)(D)) + 6u * GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + GENTRACK_SZ_OBJ_(D)    \
      + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(D) * (A)) : 0u)                                                 \
      + 3u * GENTRACK_SZ_OBJ_(4u * (size_t)(K)) + GENTRACK_SZ_OBJ_(4u * (size_t)(K) * (K))                    \
      + GENTRACK_SZ_OBJ_(28u * (size_t)(K))                                                                   \
@@ -345,7 +345,8 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
 #define GENTRACK_SZ_CLUSTER_(T, D, K)                                                                         \
     (GENTRACK_SZ_OBJ_(8u * (size_t)(T) * (K)) + 3u * GENTRACK_SZ_OBJ_(4u * ((size_t)(T) + 1u))               \
      + 2u * GENTRACK_SZ_OBJ_(4u * (size_t)(K)) + 4u * GENTRACK_SZ_OBJ_(32u * (size_t)(D))                    \
-     + GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + 3u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + GENTRACK_SZ_OBJ_(D)    \
+     + GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + 5u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + GENTRACK_SZ_OBJ_(D)    \
+     + GENTRACK_SZ_OBJ_(8u * (size_t)(T))                                                                    \
      + GENTRACK_SZ_OBJ_(16u * (size_t)(T)) + GENTRACK_SZ_OBJ_(T)                                            \
      + 2u * GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_MAX_(2u * (size_t)(T), 256u))                                  \
      + GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_MAX_(T, D)) + GENTRACK_SZ_OBJ_((size_t)(T) * sizeof(gentrack_cluster)))
