@@ -101,7 +101,8 @@ static float fixed_order_sum(const float *v, uint32_t n)
  * It computes the same eq.6 quantities as gentrack_motion_cost; the tests
  * hold the two to 1e-5 of each other. Linear in S.
  */
-float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+/* The body of gentrack_pair_cost (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static float pair_cost_k(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
                          const gentrack_box *det, float conf, float penalty)
 {
     const uint32_t S = p->per_target, base = t * S;
@@ -117,4 +118,10 @@ float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p
         sum += fixed_order_sum(terms, m);
     }
     return cfg->lambda_p * (sum / (float)S) + cfg->lambda_d * (1.0f - conf) + cfg->lambda_h * penalty;
+}
+
+float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                         const gentrack_box *det, float conf, float penalty)
+{
+    return pair_cost_k(cfg, p, t, det, conf, penalty);
 }

@@ -326,7 +326,8 @@ static void swarm_start(gentrack_particles *p, uint32_t t)
     }
 }
 
-void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t)
+/* The body of gentrack_pso_init (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static void pso_init_k(const gentrack_pso_ctx *c, uint32_t t)
 {
     const uint32_t S = c->p->per_target, w0 = gentrack_swarm_base(c->p, t);
     track_consts k;
@@ -336,6 +337,11 @@ void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t)
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK)
         fitness_chunk(c, t, s, chunk_len(S, s), &k, &c->p->bfit[w0 + s]);
     update_gbest(c, t);
+}
+
+void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t)
+{
+    pso_init_k(c, t);
 }
 
 /* The constants of one PSO move (eq. of the constriction-factor update). */
@@ -377,7 +383,8 @@ static void move_chunk(const gentrack_pso_ctx *c, gentrack_particles *p, const f
                        &mc, gb[k], lim[k], k >= 2 ? GENTRACK_MIN_SIDE : -FLT_MAX);
 }
 
-void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
+/* The body of gentrack_pso_move (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
 {
     gentrack_particles *p = c->p;
     const uint32_t S = p->per_target;
@@ -398,6 +405,11 @@ void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t 
     }
 }
 
+void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
+{
+    pso_move_k(c, rng, t);
+}
+
 /* Personal bests (swarm index w0) of m particles (position index i0)
  * given their fitness f[]. */
 static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint32_t w0, uint32_t m)
@@ -415,7 +427,8 @@ static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint
         bfit[s] = f[s] > bfit[s] ? f[s] : bfit[s];
 }
 
-void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t)
+/* The body of gentrack_pso_evaluate (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static void pso_evaluate_k(const gentrack_pso_ctx *c, uint32_t t)
 {
     const uint32_t S = c->p->per_target;
     float f[GENTRACK_PARTICLE_CHUNK];
@@ -428,4 +441,9 @@ void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t)
         keep_better(c->p, f, t * S + s, gentrack_swarm_base(c->p, t) + s, m);
     }
     update_gbest(c, t);
+}
+
+void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t)
+{
+    pso_evaluate_k(c, t);
 }

@@ -63,7 +63,8 @@ static void sample_chunk(const gentrack_config *cfg, const float base[4], const 
     }
 }
 
-void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
+/* The body of gentrack_sample_particles (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
                                const float v[4], gentrack_particles *p, uint32_t t, float spread)
 {
     const uint32_t S = p->per_target;
@@ -83,4 +84,10 @@ void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, 
         gentrack_lanes_symmetric(rng, r, 8u * m);
         sample_chunk(cfg, base, v, &mb, r, p, t * S + s, m);
     }
+}
+
+void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
+                               const float v[4], gentrack_particles *p, uint32_t t, float spread)
+{
+    sample_particles_k(cfg, rng, x, v, p, t, spread);
 }

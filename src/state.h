@@ -49,6 +49,31 @@ typedef struct gentrack_tracks {
 } gentrack_tracks;
 
 /*
+ * The particle kernels (sampling, PSO, the eq.6 pair cost) get an AVX2 clone
+ * beside the baseline x86-64 one where the toolchain picks one at load time
+ * (GCC or clang on x86-64 ELF systems with ifunc: the C library calls a
+ * resolver once); elsewhere, and with -DGENTRACK_NO_CLONES, there is one
+ * version. Both clones compute the same floats: IEEE single precision
+ * operations, nothing fused (-ffp-contract=off, and AVX2 does not imply FMA),
+ * fixed-order sums. The clone only runs the same loops eight lanes wide.
+ */
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)
+#define GENTRACK_SANITIZED_ 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define GENTRACK_SANITIZED_ 1
+#endif
+/* (sanitizer runtimes start after ifunc resolvers run: no clones there) */
+#if defined(__x86_64__) && defined(__ELF__) && defined(__linux__) && defined(__GNUC__) && \
+    !defined(GENTRACK_NO_CLONES) && !defined(GENTRACK_SANITIZED_)
+#define GENTRACK_PARTICLE_KERNEL __attribute__((target_clones("avx2", "default"), flatten))
+#else
+#define GENTRACK_PARTICLE_KERNEL
+#endif
+
+/*
  * Particle positions are kept for every track (the costs of eq.6 read them
  * after PSO). The swarm state (PSO velocity, personal best and its fitness,
  * prior position) lives only while a track's swarm runs: with appearance
