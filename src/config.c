@@ -16,7 +16,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->max_targets = 256;
     cfg->max_detections = 512;
     cfg->particles = 16;
-    cfg->pso_iterations = 3;
+    cfg->pso_iterations = 1;
     cfg->history_len = 8; /* = regression_window: the regression reads no more */
     cfg->regression_window = 8;
     cfg->descriptor_len = 0;
