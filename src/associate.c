@@ -51,16 +51,20 @@ static void mask_radii(const gentrack_config *cfg, const gentrack_dets *d, float
         r[k] = gentrack_mask_radius(cfg, &d->box[k]);
 }
 
-/* eq.5, plus the appearance term when the track has a reference descriptor
- * and the detection a descriptor this frame. */
-static float match_cost(const gentrack_config *cfg, const gentrack_particles *p, const gentrack_tracks *tr,
-                        const gentrack_dets *d, uint32_t t, uint32_t k)
+/* eq.5 of track t against the n detections idx[0..n) into out[], plus the
+ * appearance term where the track has a reference descriptor and the
+ * detection a descriptor this frame. */
+static void match_costs(const gentrack_config *cfg, const gentrack_particles *p, const gentrack_tracks *tr,
+                        const gentrack_dets *d, uint32_t t, const uint32_t *idx, uint32_t n, float *out)
 {
     const uint32_t A = cfg->descriptor_len;
-    float c = gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]);
-    if (A > 0 && cfg->appearance_weight > 0.0f && tr->has_ref[t] && d->has_desc[k])
-        c += gentrack_appearance_cost(cfg, &tr->ref_desc[(size_t)t * A], &d->desc[(size_t)k * A], A);
-    return c;
+    uint32_t i;
+    gentrack_pair_costs(cfg, p, t, d->box, d->conf, idx, n, tr->pen[t], out);
+    if (A == 0 || !(cfg->appearance_weight > 0.0f) || !tr->has_ref[t])
+        return;
+    for (i = 0; i < n; i++)
+        if (d->has_desc[idx[i]])
+            out[i] += gentrack_appearance_cost(cfg, &tr->ref_desc[(size_t)t * A], &d->desc[(size_t)idx[i] * A], A);
 }
 
 static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, const gentrack_particles *p,
@@ -96,15 +100,19 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
         const uint32_t t = sc->rows[i];
         const int part = track_takes_part(tr, coast_frames, t);
         float *row = &sc->cost[(size_t)i * nc];
+        uint32_t m = 0, e;
         for (j = 0; j < nc; j++) {
             const uint32_t k = sc->cols[j];
+            row[j] = INFINITY;
             if (part && gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], sc->det_r[k])) {
-                row[j] = match_cost(cfg, p, tr, d, t, k);
-                ctr->cost_evaluations++;
-            } else {
-                row[j] = INFINITY;
+                sc->row_pos[m] = j;
+                sc->row_det[m++] = k;
             }
         }
+        match_costs(cfg, p, tr, d, t, sc->row_det, m, sc->row_cost);
+        for (e = 0; e < m; e++)
+            row[sc->row_pos[e]] = sc->row_cost[e];
+        ctr->cost_evaluations += m;
     }
     gentrack_lap(sw, GENTRACK_STAGE_COST);
     if (gentrack_assign_solve(sc->cost, NULL, nr, nc, nc, cfg->cost_ceiling, sc->ws, sc->ws_size,
@@ -175,7 +183,8 @@ static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr,
         sc->pair_off[c] = n;
         ctr->mask_tests += nr * nc;
         for (a = 0; a < nr; a++) {
-            const uint32_t t = rows[a];
+            const uint32_t t = rows[a], first = n;
+            uint32_t e;
             if (!track_takes_part(tr, coast_frames, t))
                 continue;
             for (b = 0; b < nc; b++) {
@@ -184,9 +193,12 @@ static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr,
                     continue;
                 sc->pairs[n].row = (uint16_t)a;
                 sc->pairs[n].col = (uint16_t)b;
-                sc->pairs[n].cost = match_cost(cfg, p, tr, d, t, k);
+                sc->row_det[n - first] = k;
                 n++;
             }
+            match_costs(cfg, p, tr, d, t, sc->row_det, n - first, sc->row_cost);
+            for (e = first; e < n; e++)
+                sc->pairs[e].cost = sc->row_cost[e - first];
         }
         ctr->cost_evaluations += n - sc->pair_off[c];
     }

@@ -30,6 +30,9 @@ typedef struct gentrack_assoc_scratch {
     int32_t *row_to_col;    /* K */
     float *cost;            /* K * K */
     float *det_r;           /* D: eq.12 radius of each detection this frame */
+    uint32_t *row_det;      /* K: the detections one track is costed against */
+    uint32_t *row_pos;      /* K: their columns (global mode) */
+    float *row_cost;        /* K: their costs */
     void *ws;               /* solver workspace for K x K */
     size_t ws_size;
     uint32_t K;             /* largest problem side: solver_capacity, or max(T, D) in global mode */

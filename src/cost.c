@@ -50,25 +50,42 @@ typedef struct det_consts {
     float u, v, dx1, dy1, area, diag;
 } det_consts;
 
-static void particle_terms(const float *restrict pu, const float *restrict pv, const float *restrict pw,
-                           const float *restrict ph, uint32_t m, const det_consts *dc, float wh, float su, float sd,
-                           float *restrict out)
+/* What the particle terms need of m particles besides their centres, the
+ * same for every detection: half sizes, area, diagonal. */
+typedef struct chunk_sizes {
+    float hw[GENTRACK_PARTICLE_CHUNK], hh[GENTRACK_PARTICLE_CHUNK];
+    float area[GENTRACK_PARTICLE_CHUNK], diag[GENTRACK_PARTICLE_CHUNK];
+} chunk_sizes;
+
+static void sizes_of(const float *restrict pw, const float *restrict ph, uint32_t m, chunk_sizes *restrict z)
+{
+    uint32_t s;
+    for (s = 0; s < m; s++) {
+        z->hw[s] = 0.5f * pw[s];
+        z->hh[s] = 0.5f * ph[s];
+        z->area[s] = pw[s] * ph[s];
+        z->diag[s] = sqrtf(pw[s] * pw[s] + ph[s] * ph[s]);
+    }
+}
+
+static void particle_terms(const float *restrict pu, const float *restrict pv, const chunk_sizes *restrict z,
+                           uint32_t m, const det_consts *dc, float wh, float su, float sd, float *restrict out)
 {
     const float du0 = dc->u, dv0 = dc->v, dx1 = dc->dx1, dx0 = -dx1, dy1 = dc->dy1, dy0 = -dy1;
     const float darea = dc->area, ddiag = dc->diag;
     uint32_t s;
     for (s = 0; s < m; s++) {
         const float du = pu[s] - du0, dv = pv[s] - dv0;
-        const float x0 = du - 0.5f * pw[s], x1 = du + 0.5f * pw[s];
-        const float y0 = dv - 0.5f * ph[s], y1 = dv + 0.5f * ph[s];
+        const float x0 = du - z->hw[s], x1 = du + z->hw[s];
+        const float y0 = dv - z->hh[s], y1 = dv + z->hh[s];
         const float iwr = (x1 < dx1 ? x1 : dx1) - (x0 > dx0 ? x0 : dx0);
         const float ihr = (y1 < dy1 ? y1 : dy1) - (y0 > dy0 ? y0 : dy0);
         const float iw = iwr > 0.0f ? iwr : 0.0f, ih = ihr > 0.0f ? ihr : 0.0f;
         const float inter = iw * ih;
-        const float iou2 = inter / (pw[s] * ph[s] + darea - inter);
+        const float iou2 = inter / (z->area[s] + darea - inter);
         const float hunion = (y1 > dy1 ? y1 : dy1) - (y0 < dy0 ? y0 : dy0);
         const float iou = (1.0f - wh) * iou2 + wh * (ih / hunion);
-        const float dm = 0.5f * (sqrtf(pw[s] * pw[s] + ph[s] * ph[s]) + ddiag);
+        const float dm = 0.5f * (z->diag[s] + ddiag);
         const float cd = sqrtf(du * du + dv * dv) / dm;
         const float cdc = cd < 1.0f ? cd : 1.0f;
         out[s] = su * (1.0f - iou) + sd * cdc;
@@ -93,35 +110,55 @@ static float fixed_order_sum(const float *v, uint32_t n)
 }
 
 /*
- * The hot loop of the tracker: S particle costs per valid pair. Particles
- * always have finite centres and sides >= GENTRACK_MIN_SIDE, detections were
- * validated on intake (sides <= GENTRACK_MAX_BOX_SIDE, so areas and squared
- * sides cannot overflow), so this kernel skips the invalid-box handling of
- * geometry.c and works on the particle arrays directly, a chunk at a time.
- * It computes the same eq.6 quantities as gentrack_motion_cost; the tests
- * hold the two to 1e-5 of each other. Linear in S.
+ * The hot loop of the tracker: S particle costs per valid pair, for one
+ * track against n detections. Particles always have finite centres and sides
+ * >= GENTRACK_MIN_SIDE, detections were validated on intake (sides <=
+ * GENTRACK_MAX_BOX_SIDE, so areas and squared sides cannot overflow), so this
+ * kernel skips the invalid-box handling of geometry.c and works on the
+ * particle arrays directly, a chunk at a time: the chunk's sizes once, then
+ * every detection. It computes the same eq.6 quantities as
+ * gentrack_motion_cost; the tests hold the two to 1e-5 of each other.
  */
-/* The body of gentrack_pair_cost (cloned: see GENTRACK_PARTICLE_KERNEL). */
-GENTRACK_PARTICLE_KERNEL static float pair_cost_k(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
-                         const gentrack_box *det, float conf, float penalty)
+/* The body of gentrack_pair_costs (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static void pair_costs_k(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                                                  const gentrack_box *boxes, const float *conf, const uint32_t *idx,
+                                                  uint32_t n, float penalty, float *out)
 {
     const uint32_t S = p->per_target, base = t * S;
-    const det_consts dc = {det->u, det->v, 0.5f * det->w, 0.5f * det->h, det->w * det->h,
-                           sqrtf(det->w * det->w + det->h * det->h)};
-    float terms[GENTRACK_PARTICLE_CHUNK], sum = 0.0f;
-    uint32_t s;
+    float terms[GENTRACK_PARTICLE_CHUNK];
+    chunk_sizes z;
+    uint32_t s, i;
 
+    for (i = 0; i < n; i++)
+        out[i] = 0.0f;
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
-        const uint32_t m = S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK, i = base + s;
-        particle_terms(p->x[0] + i, p->x[1] + i, p->x[2] + i, p->x[3] + i, m, &dc, cfg->iou_height_weight,
-                       cfg->sigma_u, cfg->sigma_d, terms);
-        sum += fixed_order_sum(terms, m);
+        const uint32_t m = S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK, j = base + s;
+        sizes_of(p->x[2] + j, p->x[3] + j, m, &z);
+        for (i = 0; i < n; i++) {
+            const gentrack_box *det = &boxes[idx[i]];
+            const det_consts dc = {det->u, det->v, 0.5f * det->w, 0.5f * det->h, det->w * det->h,
+                                   sqrtf(det->w * det->w + det->h * det->h)};
+            particle_terms(p->x[0] + j, p->x[1] + j, &z, m, &dc, cfg->iou_height_weight, cfg->sigma_u,
+                           cfg->sigma_d, terms);
+            out[i] += fixed_order_sum(terms, m);
+        }
     }
-    return cfg->lambda_p * (sum / (float)S) + cfg->lambda_d * (1.0f - conf) + cfg->lambda_h * penalty;
+    for (i = 0; i < n; i++)
+        out[i] = cfg->lambda_p * (out[i] / (float)S) + cfg->lambda_d * (1.0f - conf[idx[i]]) + cfg->lambda_h * penalty;
+}
+
+void gentrack_pair_costs(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                         const gentrack_box *boxes, const float *conf, const uint32_t *idx, uint32_t n,
+                         float penalty, float *out)
+{
+    pair_costs_k(cfg, p, t, boxes, conf, idx, n, penalty, out);
 }
 
 float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
                          const gentrack_box *det, float conf, float penalty)
 {
-    return pair_cost_k(cfg, p, t, det, conf, penalty);
+    const uint32_t zero = 0;
+    float out;
+    pair_costs_k(cfg, p, t, det, &conf, &zero, 1, penalty, &out);
+    return out;
 }

@@ -30,6 +30,16 @@ float gentrack_pair_cost(const gentrack_config *cfg, const gentrack_particles *p
                          const gentrack_box *det, float conf, float penalty);
 
 /*
+ * eq.5 of track t against n detections at once: out[i] is exactly
+ * gentrack_pair_cost(cfg, p, t, &boxes[idx[i]], conf[idx[i]], penalty). The
+ * particles' sizes, areas and diagonals are computed once per chunk of
+ * particles for all n. Linear in S * n.
+ */
+void gentrack_pair_costs(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                         const gentrack_box *boxes, const float *conf, const uint32_t *idx, uint32_t n,
+                         float penalty, float *out);
+
+/*
  * Appearance term of the matching cost (beyond the paper):
  * appearance_weight * min(1, (1 - cos(ref, desc)) / appearance_distance),
  * cos the clamped cosine similarity of the two A-float descriptors.

@@ -119,6 +119,9 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     as->row_to_col = GENTRACK_TAKE(l, int32_t, KA);
     as->cost = GENTRACK_TAKE(l, float, KA * KA);
     as->det_r = GENTRACK_TAKE(l, float, D);
+    as->row_det = GENTRACK_TAKE(l, uint32_t, KA);
+    as->row_pos = GENTRACK_TAKE(l, uint32_t, KA);
+    as->row_cost = GENTRACK_TAKE(l, float, KA);
     if (ws_size == 0)
         l->overflow = 1;
     as->ws = gentrack_layout_take(l, ws_size, 1);

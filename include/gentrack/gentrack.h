@@ -333,7 +333,7 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
               + GENTRACK_SZ_OBJ_(16u * GENTRACK_SZ_MAX_((size_t)(T) * (S), D)) : 0u)                         \
      + GENTRACK_SZ_OBJ_(16u * (size_t)(D)) + 6u * GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + GENTRACK_SZ_OBJ_(D)    \
      + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(D) * (A)) : 0u)                                                 \
-     + 3u * GENTRACK_SZ_OBJ_(4u * (size_t)(K)) + GENTRACK_SZ_OBJ_(4u * (size_t)(K) * (K))                    \
+     + 6u * GENTRACK_SZ_OBJ_(4u * (size_t)(K)) + GENTRACK_SZ_OBJ_(4u * (size_t)(K) * (K))                    \
      + GENTRACK_SZ_OBJ_(28u * (size_t)(K))                                                                   \
      + GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_DIV_(HI, C) * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(W, C), 32u))         \
      + GENTRACK_SZ_OBJ_(2u * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(W, C), 2u) * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(HI, C), 2u)) \
