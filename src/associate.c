@@ -33,7 +33,7 @@ static void uf_union(uint32_t *uf, uint32_t a, uint32_t b)
  * re-identification). */
 static int track_takes_part(const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t)
 {
-    return tr->unmatched[t] < coast_frames && gentrack_box_valid(&tr->pred[t]);
+    return tr->lost[t] < (float)coast_frames && gentrack_box_valid(&tr->pred[t]);
 }
 
 /* eq.12 for one pair, r the detection's mask radius. */

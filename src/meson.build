@@ -2,6 +2,7 @@ gentrack_sources = files(
   'arena.c',
   'assign.c',
   'associate.c',
+  'camera.c',
   'cluster.c',
   'config.c',
   'cost.c',

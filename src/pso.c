@@ -144,7 +144,7 @@ static void consts_of(const gentrack_pso_ctx *c, uint32_t t, track_consts *k)
     k->d_om = cfg->motion_norm * diag;
     k->eps2 = 2.0f * cfg->nei_radius * diag;
     /* V_s^max = V^max + U_V^max, as a magnitude of the centre velocity */
-    k->vs_max = centre_dist(mb.vmax[0] + mb.uv[0], mb.vmax[1] + mb.uv[1]);
+    k->vs_max = centre_dist(mb.vmax[0] + mb.uv[0], mb.vmax[1] + mb.uv[1]) * c->steps;
 }
 
 /* The four component arrays of m particle positions. */
@@ -184,7 +184,8 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
         sp[s] = sv[s] = 0.0f;
     for (k = 0; k < n; k++) {
         const uint32_t j = nei[k];
-        const float ju = tr->box[j].u, jv = tr->box[j].v, ku = tr->vel[4 * j], kv = tr->vel[4 * j + 1];
+        const float ju = tr->box[j].u, jv = tr->box[j].v;
+        const float ku = tr->vel[4 * j] * c->steps, kv = tr->vel[4 * j + 1] * c->steps;
         for (s = 0; s < m; s++) {
             const float du = xu[s] - ju, dv = xv[s] - jv;
             const float wu = (xu[s] - mu) - ku, wv = (xv[s] - mv) - kv;
@@ -397,7 +398,7 @@ GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentr
 
     gentrack_motion_bounds_of(c->cfg, &c->tr->box[t], &mb);
     for (k = 0; k < 4; k++)
-        lim[k] = mb.vmax[k] + mb.uv[k]; /* V_s^max per component */
+        lim[k] = (mb.vmax[k] + mb.uv[k]) * c->steps; /* V_s^max per component, over the step */
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
         const uint32_t m = chunk_len(S, s);
         gentrack_lanes_unit(rng, r, 8u * m);

@@ -15,6 +15,7 @@ typedef struct gentrack_pso_ctx {
     float lambda_s;         /* eq.3 weights in use (lambda_s = 0 without appearance) */
     float lambda_m;
     float chi;              /* Clerc-Kennedy constriction factor */
+    float steps;            /* nominal frames this step advances (velocities and their bounds scale by it) */
 } gentrack_pso_ctx;
 
 /* chi = 2 / |2 - phi - sqrt(phi^2 - 4 phi)|, phi = c1 + c2 > 4. */

@@ -64,11 +64,13 @@ static void sample_chunk(const gentrack_config *cfg, const float base[4], const 
 }
 
 /* The body of gentrack_sample_particles (cloned: see GENTRACK_PARTICLE_KERNEL). */
-GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
-                               const float v[4], gentrack_particles *p, uint32_t t, float spread)
+GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *cfg, gentrack_lanes *rng,
+                                                        const gentrack_box *x, const float v_frame[4],
+                                                        gentrack_particles *p, uint32_t t, float spread, float steps)
 {
     const uint32_t S = p->per_target;
     const float base[4] = {x->u, x->v, x->w, x->h};
+    const float v[4] = {v_frame[0] * steps, v_frame[1] * steps, v_frame[2] * steps, v_frame[3] * steps};
     float r[8u * GENTRACK_PARTICLE_CHUNK];
     gentrack_motion_bounds mb;
     uint32_t s;
@@ -77,7 +79,8 @@ GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *c
     gentrack_motion_bounds_of(cfg, x, &mb);
     for (k = 0; k < 4; k++) {
         mb.ux[k] *= spread;
-        mb.uv[k] *= spread;
+        mb.uv[k] *= spread * steps; /* velocities over the step's nominal frames */
+        mb.vmax[k] *= steps;
     }
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
         const uint32_t m = S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK;
@@ -89,5 +92,11 @@ GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *c
 void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
                                const float v[4], gentrack_particles *p, uint32_t t, float spread)
 {
-    sample_particles_k(cfg, rng, x, v, p, t, spread);
+    sample_particles_k(cfg, rng, x, v, p, t, spread, 1.0f);
+}
+
+void gentrack_sample_particles_steps(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
+                                     const float v[4], gentrack_particles *p, uint32_t t, float spread, float steps)
+{
+    sample_particles_k(cfg, rng, x, v, p, t, spread, steps);
 }

@@ -41,4 +41,10 @@ void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb);
 void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
                                const float v[4], gentrack_particles *p, uint32_t t, float spread);
 
+/* The same for a step of `steps` nominal frames (dt * frame_rate): the
+ * velocity V, its bound V^max and its noise U_V^max are scaled by steps (a
+ * velocity is per nominal frame); steps = 1 is gentrack_sample_particles. */
+void gentrack_sample_particles_steps(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
+                                     const float v[4], gentrack_particles *p, uint32_t t, float spread, float steps);
+
 #endif

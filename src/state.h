@@ -25,7 +25,8 @@ typedef struct gentrack_tracks {
     float *age;                 /* X^age */
     float *conf;                /* last matched detection confidence */
     uint32_t *hits;
-    uint32_t *unmatched;        /* l */
+    uint32_t *unmatched;        /* l: steps unmatched in a row */
+    float *lost;                /* nominal frames (time x frame_rate) since the last match */
     int32_t *det;               /* matched detection this frame (accepted index) or -1 */
     int32_t *cls;
     uint8_t *kind;              /* gentrack_track_kind */

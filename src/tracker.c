@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "assign.h"
+#include "camera.h"
 #include "cost.h"
 #include "detections.h"
 #include "pso.h"
@@ -65,6 +66,7 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     tr->conf = GENTRACK_TAKE(l, float, T);
     tr->hits = GENTRACK_TAKE(l, uint32_t, T);
     tr->unmatched = GENTRACK_TAKE(l, uint32_t, T);
+    tr->lost = GENTRACK_TAKE(l, float, T);
     tr->det = GENTRACK_TAKE(l, int32_t, T);
     tr->cls = GENTRACK_TAKE(l, int32_t, T);
     tr->kind = GENTRACK_TAKE(l, uint8_t, T);
@@ -182,6 +184,9 @@ static void tracker_clear_state(gentrack_tracker *trk)
     trk->next_id = 1;
     trk->frames = 0;
     trk->last_frame = 0;
+    trk->last_clock_ms = 0;
+    trk->has_clock = 0;
+    trk->steps = 1.0f;
 }
 
 gentrack_status gentrack_init(gentrack_tracker **out, const gentrack_config *cfg, void *mem, size_t size)
@@ -383,10 +388,11 @@ static void predict(gentrack_tracker *trk)
     for (t = 0; t < tr->n; t++) {
         const float *v = &tr->vel[4 * t];
         gentrack_box b = tr->box[t];
-        b.u += v[0];
-        b.v += v[1];
-        b.w = b.w + v[2] < GENTRACK_MIN_SIDE ? GENTRACK_MIN_SIDE : b.w + v[2];
-        b.h = b.h + v[3] < GENTRACK_MIN_SIDE ? GENTRACK_MIN_SIDE : b.h + v[3];
+        const float s = trk->steps;
+        b.u += v[0] * s;
+        b.v += v[1] * s;
+        b.w = b.w + v[2] * s < GENTRACK_MIN_SIDE ? GENTRACK_MIN_SIDE : b.w + v[2] * s;
+        b.h = b.h + v[3] * s < GENTRACK_MIN_SIDE ? GENTRACK_MIN_SIDE : b.h + v[3] * s;
         tr->pred[t] = b;
     }
 }
@@ -399,8 +405,9 @@ static void sample_all(gentrack_tracker *trk)
     gentrack_tracks *tr = &trk->tracks;
     uint32_t t;
     for (t = 0; t < tr->n; t++) {
-        const float spread = 1.0f + cfg->coast_spread * (float)tr->unmatched[t] / cfg->frame_rate;
-        gentrack_sample_particles(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], &trk->particles, t, spread);
+        const float spread = 1.0f + cfg->coast_spread * tr->lost[t] / cfg->frame_rate;
+        gentrack_sample_particles_steps(cfg, &trk->rng, &tr->box[t], &tr->vel[4 * t], &trk->particles, t, spread,
+                                        trk->steps);
     }
 }
 
@@ -462,6 +469,7 @@ static int refine_particles(gentrack_tracker *trk, int appearance, gentrack_coun
     c.p = &trk->particles;
     c.desc_len = cfg->descriptor_len;
     c.chi = gentrack_pso_constriction(cfg->pso_c1, cfg->pso_c2);
+    c.steps = trk->steps;
     c.lambda_s = 0.0f;
     c.lambda_m = 1.0f;
     sample_all(trk);
@@ -506,13 +514,14 @@ static void write_result(gentrack_tracker *trk, uint32_t frame, uint32_t n_event
         o->confidence = tr->conf[t];
         o->hits = tr->hits[t];
         o->unmatched = tr->unmatched[t];
+        o->coast_s = tr->lost[t] / cfg->frame_rate;
         o->det_index = tr->det[t] >= 0 ? (int32_t)trk->dets.src[tr->det[t]] : -1;
         o->class_id = tr->cls[t];
         o->cluster_id = tr->cluster[t];
         o->kind = tr->kind[t];
         o->confirmed = tr->confirmed[t];
         o->reported = tr->confirmed[t] && (tr->kind[t] != GENTRACK_TRACK_WEAK || tr->pen[t] < cfg->report_penalty ||
-                                           tr->unmatched[t] <= report_frames);
+                                           tr->lost[t] <= (float)report_frames);
         o->reserved_ = 0;
     }
     out->frame = frame;
@@ -554,6 +563,16 @@ static void forget_described(gentrack_dets *d)
         d->has_desc[k] = 0;
 }
 
+void gentrack_frame_init(gentrack_frame *f)
+{
+    if (f == NULL)
+        return;
+    memset(f, 0, sizeof(*f));
+    f->struct_size = (uint32_t)sizeof(*f);
+    f->time_kind = GENTRACK_TIME_LABEL;
+    f->camera.kind = GENTRACK_CAMERA_NONE;
+}
+
 gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets, uint32_t n_dets,
                               uint32_t frame, gentrack_result *out)
 {
@@ -564,16 +583,78 @@ gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gent
                                                uint32_t n_dets, const float *descriptors, uint32_t frame,
                                                gentrack_result *out)
 {
+    gentrack_frame f;
+    gentrack_frame_init(&f);
+    f.dets = dets;
+    f.n_dets = n_dets;
+    f.descriptors = descriptors;
+    f.frame = frame;
+    return gentrack_step_frame(trk, &f, out);
+}
+
+/* Differences of a 32-bit counter that count as forward: below 2^31. */
+#define FORWARD_LIMIT UINT32_C(0x80000000)
+#define STEPS_MIN 0.05f
+#define STEPS_MAX 1.0e6f
+
+/* Nominal frames since the previous step (see gentrack_frame), or 0 for a
+ * discontinuity. Reads the tracker's last label and clock, writes nothing. */
+static float elapsed_frames(const gentrack_tracker *trk, const gentrack_frame *f)
+{
+    const float rate = trk->cfg.frame_rate;
+    uint32_t d;
+    switch (f->time_kind) {
+    case GENTRACK_TIME_LABEL:
+        d = f->frame - trk->last_frame;
+        return trk->frames > 0 && d > 0 && d < FORWARD_LIMIT ? (float)d : 0.0f;
+    case GENTRACK_TIME_CLOCK_MS:
+        d = f->clock_ms - trk->last_clock_ms;
+        return trk->has_clock && d > 0 && d < FORWARD_LIMIT ? (float)d * 0.001f * rate : 0.0f;
+    default: /* GENTRACK_TIME_DT, checked by the caller */
+        return f->dt_s > 0.0f && f->dt_s <= 1.0e9f ? f->dt_s * rate : 0.0f;
+    }
+}
+
+/* The step's length in nominal frames, clamped; a discontinuity (but not the
+ * very first step) is counted. */
+static float step_frames(const gentrack_tracker *trk, const gentrack_frame *f, gentrack_counters *ctr)
+{
+    const float s = elapsed_frames(trk, f);
+    if (!(s > 0.0f)) {
+        if (trk->frames > 0)
+            ctr->time_discontinuities = 1;
+        return 1.0f;
+    }
+    return s < STEPS_MIN ? STEPS_MIN : (s > STEPS_MAX ? STEPS_MAX : s);
+}
+
+/* The checks of gentrack_step_frame that need no tracker state. */
+static gentrack_status frame_valid(const gentrack_tracker *trk, const gentrack_frame *f)
+{
+    if (f->struct_size != sizeof(gentrack_frame) || f->time_kind > GENTRACK_TIME_DT)
+        return GENTRACK_ERR_BAD_ARGUMENT;
+    if (f->descriptors && trk->cfg.descriptor_len == 0)
+        return GENTRACK_ERR_BAD_ARGUMENT;
+    if (!gentrack_camera_valid(&f->camera, 0.5f * (float)trk->cfg.image_width, 0.5f * (float)trk->cfg.image_height))
+        return GENTRACK_ERR_BAD_ARGUMENT;
+    return GENTRACK_OK;
+}
+
+gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame *f, gentrack_result *out)
+{
     const gentrack_config *cfg;
+    const gentrack_detection *dets;
+    const float *descriptors;
     gentrack_counters ctr;
     gentrack_update_ctx uc;
     gentrack_stopwatch sw;
-    uint32_t n_clusters = 0;
+    gentrack_status st;
+    uint32_t n_clusters = 0, n_dets, frame;
     int det_app, pso_app, failed;
 
     if (out)
         memset(out, 0, sizeof(*out));
-    if (!trk || !out || (n_dets > 0 && !dets))
+    if (!trk || !out || !f || (f->n_dets > 0 && !f->dets))
         return GENTRACK_ERR_NULL;
 #ifdef GENTRACK_GUARDS
     /* debug builds verify the whole arena every frame */
@@ -583,14 +664,19 @@ gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gent
     if (trk->magic != GENTRACK_MAGIC || trk->arena != (const void *)trk)
         return GENTRACK_ERR_CORRUPT;
 #endif
-    if (trk->frames > 0 && frame <= trk->last_frame)
-        return GENTRACK_ERR_BAD_ARGUMENT;
-    if (descriptors && trk->cfg.descriptor_len == 0)
-        return GENTRACK_ERR_BAD_ARGUMENT;
+    st = frame_valid(trk, f);
+    if (st != GENTRACK_OK)
+        return st;
+    dets = f->dets;
+    n_dets = f->n_dets;
+    descriptors = f->descriptors;
+    frame = f->frame;
     cfg = &trk->cfg;
     memset(&ctr, 0, sizeof(ctr));
     ctr.detections_in = n_dets;
     gentrack_stopwatch_start(&sw, trk->clock, trk->clock_user, out->stage_ticks);
+    trk->steps = step_frames(trk, f, &ctr);
+    ctr.camera_skipped = gentrack_camera_apply(&f->camera, &trk->tracks, cfg->history_len);
 
     gentrack_dets_ingest(&trk->dets, dets, n_dets, trk->det_heap, &ctr.detections_rejected,
                          &ctr.detections_dropped);
@@ -638,10 +724,16 @@ gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gent
     uc.desc_len = det_app ? cfg->descriptor_len : 0;
     uc.coast_frames = gentrack_coast_frames(cfg);
     uc.reid_frames = gentrack_reid_frames(cfg);
+    uc.steps = trk->steps;
     gentrack_update_tracks(&uc);
 
     trk->frames++;
     trk->last_frame = frame;
+    if (f->time_kind == GENTRACK_TIME_CLOCK_MS) {
+        trk->last_clock_ms = f->clock_ms;
+        trk->has_clock = 1;
+    }
+    out->dt_s = trk->steps / cfg->frame_rate;
     write_result(trk, frame, uc.n_events, out);
     out->n_clusters = n_clusters;
     out->clusters = n_clusters > 0 ? trk->clusters.out : NULL;

@@ -24,7 +24,10 @@ struct gentrack_tracker {
     gentrack_lanes rng;
     uint32_t next_id;           /* ids start at 1 and are never reused */
     uint32_t frames;            /* steps since init or reset */
-    uint32_t last_frame;
+    uint32_t last_frame;        /* label of the last step */
+    uint32_t last_clock_ms;     /* clock of the last step that gave one */
+    uint32_t has_clock;         /* 1 when last_clock_ms holds one */
+    float steps;                /* nominal frames the current step advances */
     gentrack_describe_fn describe;
     void *describe_user;
     gentrack_clock_fn clock;        /* per-stage times (NULL: none) */

@@ -113,13 +113,14 @@ static void update_strong(gentrack_update_ctx *c, uint32_t t)
     if (tr->kind[t] == GENTRACK_TRACK_WEAK)
         emit(c, tr->id[t], GENTRACK_EVENT_RECOVERED);
     if (c->cfg->velocity_model == GENTRACK_VELOCITY_FILTER)
-        gentrack_velocity_filter(c->cfg, &tr->prev[t], &tr->pred[t], &c->d->box[k], tr->hits[t], tr->unmatched[t],
-                                 &tr->box[t], &tr->vel[4 * t]);
+        gentrack_velocity_filter(c->cfg, &tr->prev[t], &tr->pred[t], &c->d->box[k], tr->hits[t],
+                                 tr->lost[t] + c->steps, &tr->box[t], &tr->vel[4 * t]);
     else
         tr->box[t] = c->d->box[k]; /* the paper: a strong track adopts its detection */
     tr->pen[t] = 0.0f;
     tr->age[t] = 0.0f;
     tr->unmatched[t] = 0;
+    tr->lost[t] = 0.0f;
     tr->hits[t]++;
     tr->conf[t] = c->d->conf[k];
     tr->cls[t] = c->d->cls[k];
@@ -144,8 +145,8 @@ static void move_weak(gentrack_update_ctx *c, uint32_t t)
     uint32_t k, nb = 0;
 
     if (cfg->coast_model == GENTRACK_COAST_VELOCITY) {
-        tr->box[t].u = tr->prev[t].u + vel[0];
-        tr->box[t].v = tr->prev[t].v + vel[1];
+        tr->box[t].u = tr->prev[t].u + vel[0] * c->steps;
+        tr->box[t].v = tr->prev[t].v + vel[1] * c->steps;
         return;
     }
     for (k = 0; k < tr->n_nei[t]; k++) {
@@ -174,8 +175,8 @@ static void move_weak(gentrack_update_ctx *c, uint32_t t)
     if (speed < cfg->tau_v)
         return;
     /* eq.8 second case with eq.9's prediction */
-    tr->box[t].u = (1.0f - cfg->sigma_g) * (tr->prev[t].u + vel[0]) + cfg->sigma_g * tr->gbest[t].u;
-    tr->box[t].v = (1.0f - cfg->sigma_g) * (tr->prev[t].v + vel[1]) + cfg->sigma_g * tr->gbest[t].v;
+    tr->box[t].u = (1.0f - cfg->sigma_g) * (tr->prev[t].u + vel[0] * c->steps) + cfg->sigma_g * tr->gbest[t].u;
+    tr->box[t].v = (1.0f - cfg->sigma_g) * (tr->prev[t].v + vel[1] * c->steps) + cfg->sigma_g * tr->gbest[t].v;
 }
 
 static int has_strong_neighbour(const gentrack_tracks *tr, uint32_t t)
@@ -204,6 +205,7 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
         emit(c, tr->id[t], GENTRACK_EVENT_LOST);
     tr->kind[t] = GENTRACK_TRACK_WEAK;
     tr->unmatched[t]++;
+    tr->lost[t] += c->steps;
     /* eq.7 */
     de = gentrack_entrance_penalty(cfg, tr->prev[t].u, tr->prev[t].v);
     zeta = gentrack_recovery_trust(cfg, has_strong_neighbour(tr, t), tr->gbest_fit[t], de);
@@ -213,12 +215,12 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
     move_weak(c, t);
     /* eq.10, and the coast limit that bounds a weak track's life whatever
      * its fitness */
-    if (tr->unmatched[t] >= c->coast_frames && tr->has_ref[t] && c->reid_frames > 0) {
+    if (tr->lost[t] >= (float)c->coast_frames && tr->has_ref[t] && c->reid_frames > 0) {
         /* kept for re-identification: reid_s decides, not eq.10 (its age
          * says nothing about a track the association no longer sees) */
-        if (tr->unmatched[t] >= c->coast_frames + c->reid_frames)
+        if (tr->lost[t] >= (float)c->coast_frames + (float)c->reid_frames)
             c->remove[t] = 1;
-    } else if (tr->age[t] >= dmax || tr->unmatched[t] >= c->coast_frames) {
+    } else if (tr->age[t] >= dmax || tr->lost[t] >= (float)c->coast_frames) {
         c->remove[t] = 1;
     }
 }
@@ -236,8 +238,8 @@ static int best_reid(const gentrack_update_ctx *c, uint32_t *bt, uint32_t *bk)
     float best = -1.0f;
     uint32_t t, k;
     for (t = 0; t < tr->n; t++) {
-        const float lost_s = (float)tr->unmatched[t] / cfg->frame_rate;
-        if (tr->det[t] >= 0 || tr->unmatched[t] < c->coast_frames || !tr->has_ref[t])
+        const float lost_s = tr->lost[t] / cfg->frame_rate;
+        if (tr->det[t] >= 0 || tr->lost[t] < (float)c->coast_frames || !tr->has_ref[t])
             continue;
         for (k = 0; k < d->n; k++) {
             const gentrack_box *b = &d->box[k];
@@ -281,6 +283,7 @@ static void reidentify(gentrack_update_ctx *c)
         tr->pred[t] = c->d->box[k];
         memset(&tr->vel[4 * t], 0, 4 * sizeof(float));
         tr->unmatched[t] = 0;
+        tr->lost[t] = 0.0f;
         c->ctr->reidentified++;
     }
 }
@@ -305,6 +308,7 @@ static void birth(gentrack_update_ctx *c, uint32_t k)
     tr->conf[t] = c->d->conf[k];
     tr->hits[t] = 1;
     tr->unmatched[t] = 0;
+    tr->lost[t] = 0.0f;
     tr->det[t] = (int32_t)k;
     tr->cls[t] = c->d->cls[k];
     tr->kind[t] = GENTRACK_TRACK_NEW;
@@ -347,6 +351,7 @@ static void compact(gentrack_update_ctx *c)
             tr->conf[w] = tr->conf[i];
             tr->hits[w] = tr->hits[i];
             tr->unmatched[w] = tr->unmatched[i];
+            tr->lost[w] = tr->lost[i];
             tr->det[w] = tr->det[i];
             tr->cls[w] = tr->cls[i];
             tr->kind[w] = tr->kind[i];

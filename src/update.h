@@ -19,6 +19,7 @@ typedef struct gentrack_update_ctx {
     uint32_t desc_len;      /* A when appearance ran this frame, else 0 */
     uint32_t coast_frames;  /* gentrack_coast_frames(cfg) */
     uint32_t reid_frames;   /* reid_s at frame_rate: frames a lost track waits for re-identification */
+    float steps;            /* nominal frames this step advanced (1 at the nominal rate) */
 } gentrack_update_ctx;
 
 /* Recovery trust zeta of eq.7: sign(rho_re - f_g + Delta_e) with strong

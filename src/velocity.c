@@ -1,9 +1,8 @@
 #include "velocity.h"
 
 void gentrack_velocity_filter(const gentrack_config *cfg, const gentrack_box *prev, const gentrack_box *pred,
-                              const gentrack_box *z, uint32_t hits, uint32_t gap, gentrack_box *box, float v[4])
+                              const gentrack_box *z, uint32_t hits, float steps, gentrack_box *box, float v[4])
 {
-    const float steps = (float)gap + 1.0f;
     if (hits <= 1u) {
         *box = *z;
         v[0] = (z->u - prev->u) / steps;

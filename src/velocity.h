@@ -20,14 +20,15 @@ void gentrack_velocity_regress(const gentrack_tracks *tr, uint32_t t, uint32_t H
  * a track matched to detection z (the steady state of a Kalman filter on the
  * centre, with the size smoothed and no size velocity). pred is the track's
  * prediction for this frame (its box carried by its velocity), prev its box
- * before this frame, gap the frames it went unmatched before this match and
- * hits its matches so far (1 for a track born on the previous match).
- *   second match (hits == 1): box = z, centre velocity = (z - prev) / (gap + 1);
+ * before this frame, steps the nominal frames since its last match (the
+ * time that passed, 1 at the nominal rate without misses) and hits its
+ * matches so far (1 for a track born on the previous match).
+ *   second match (hits == 1): box = z, centre velocity = (z - prev) / steps;
  *   later:  r = z - pred, box = pred + alpha r (centre and size),
- *           centre velocity += beta r / (gap + 1).
+ *           centre velocity += beta r / steps.
  * alpha = filter_gain_x, beta = filter_gain_v. The size velocity is zero.
  */
 void gentrack_velocity_filter(const gentrack_config *cfg, const gentrack_box *prev, const gentrack_box *pred,
-                              const gentrack_box *z, uint32_t hits, uint32_t gap, gentrack_box *box, float v[4]);
+                              const gentrack_box *z, uint32_t hits, float steps, gentrack_box *box, float v[4]);
 
 #endif

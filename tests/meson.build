@@ -17,6 +17,7 @@ unit_tests = {
   'scenarios' : files('test_scenarios.c', 'scene.c'),
   'association' : files('test_association.c', 'scene.c'),
   'appearance' : files('test_appearance.c'),
+  'camera' : files('test_camera.c'),
 }
 
 test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]

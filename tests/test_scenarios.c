@@ -107,7 +107,7 @@ static gentrack_config cfg_hd(void)
  * filter_gain_x of the way to the detection, coordinate by coordinate
  * (centre and size; the filter keeps no size velocity). */
 static void check_matched_box(const gentrack_config *cfg, const gentrack_track *k, const gentrack_track *o,
-                              const gentrack_detection *d)
+                              const gentrack_detection *d, double steps)
 {
     const double dc[4] = {d->x + 0.5 * d->w, d->y + 0.5 * d->h, d->w, d->h};
     const double kc[4] = {k->x + 0.5 * k->w, k->y + 0.5 * k->h, k->w, k->h};
@@ -116,8 +116,9 @@ static void check_matched_box(const gentrack_config *cfg, const gentrack_track *
         for (c = 0; c < 4; c++)
             assert_true(fabs(kc[c] - dc[c]) <= 1e-3 * (fabs(dc[c]) + d->w + d->h));
     } else {
-        /* the prediction: last frame's box carried one frame by its velocity */
-        const double pc[4] = {o->x + 0.5 * o->w + o->vx, o->y + 0.5 * o->h + o->vy, o->w, o->h};
+        /* the prediction: last frame's box carried by its velocity over the
+         * step's nominal frames (dt_s x frame_rate: 1 for consecutive labels) */
+        const double pc[4] = {o->x + 0.5 * o->w + o->vx * steps, o->y + 0.5 * o->h + o->vy * steps, o->w, o->h};
         for (c = 0; c < 4; c++) {
             const double want = pc[c] + cfg->filter_gain_x * (dc[c] - pc[c]);
             assert_true(fabs(kc[c] - want) <= 1e-3 * (fabs(dc[c]) + d->w + d->h));
@@ -381,7 +382,7 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
             assert_true(k->penalty == 0.0f && k->age == 0.0f); /* a match resets both */
             assert_true(k->confidence == clamp01(d->confidence));
             assert_int_equal(k->class_id, d->class_id);
-            check_matched_box(cfg, k, find_prev(tb, k->id), d);
+            check_matched_box(cfg, k, find_prev(tb, k->id), d, (double)res->dt_s * cfg->frame_rate);
             if (k->kind == GENTRACK_TRACK_NEW) {
                 assert_true(clamp01(d->confidence) >= cfg->birth_confidence);
                 assert_null(find_prev(tb, k->id));
@@ -1086,16 +1087,29 @@ static void assert_zeroed(const gentrack_result *r)
     assert_memory_equal(r, &z, sizeof(z));
 }
 
+/* The tracks of two results, ignoring the frame labels and dt. */
+static void assert_same_tracks(const gentrack_result *a, const gentrack_result *b)
+{
+    assert_int_equal(a->n_tracks, b->n_tracks);
+    if (a->n_tracks)
+        assert_memory_equal(a->tracks, b->tracks, a->n_tracks * sizeof(gentrack_track));
+}
+
+/* Time from frame labels (gentrack_step): labels may start anywhere, wrap
+ * at 2^32, skip frames (the tracks advance by the frames skipped), repeat
+ * or go back (a restart after a driver reset): a discontinuity, counted,
+ * that counts as one frame and never locks the tracker. A NULL argument is
+ * still refused with the arena untouched. */
 static void test_frame_order(void **state)
 {
     scene_params p = params_640();
     gentrack_config cfg = cfg_small();
     scene sc;
     gentrack_detection d[SCENE_MAX_DETS];
-    gentrack_result ra, rb;
-    uint32_t f, nd;
+    gentrack_result ra, rb, rc;
+    uint32_t f, nd, jumps = 0;
     uint8_t *snap;
-    tbox a, b;
+    tbox a, b, c;
     (void)state;
 
     p.p_miss = 0.1f;
@@ -1104,46 +1118,129 @@ static void test_frame_order(void **state)
     scene_add_random(&sc, 8, 0.7f, 40);
     tb_open(&a, &cfg);
     tb_open(&b, &cfg);
+    tb_open(&c, &cfg);
     snap = t_calloc(a.size);
     assert_non_null(snap);
 
-    /* the first frame may be any number, 0 included; then it must increase */
-    scene_frame(&sc, 0, d, &nd, NULL, NULL);
-    tb_step(&a, d, nd, 0, &ra);
-    tb_step(&b, d, nd, 0, &rb);
-    memcpy(snap, a.mem, a.size);
-    assert_int_equal(gentrack_step(a.trk, d, nd, 0, &ra), GENTRACK_ERR_BAD_ARGUMENT);
-    assert_zeroed(&ra);
-    assert_memory_equal(snap, a.mem, a.size);
-    for (f = 1; f < 40; f++) {
+    for (f = 0; f < 40; f++) {
+        /* a: 1, 2, 3...; b: 100, 101, ..., then restarts at 1 at frame 20 and
+         * repeats label 10 at frame 30; c: starts 5 below 2^32 and wraps */
+        const uint32_t lb = f < 20 ? 100u + f : (f < 30 ? f - 19u : f - 20u);
         scene_frame(&sc, f, d, &nd, NULL, NULL);
-        tb_step(&a, d, nd, 10 * f, &ra);
-        tb_step(&b, d, nd, 10 * f, &rb);
-        assert_same_result(&ra, &rb);
+        tb_step(&a, d, nd, f + 1u, &ra);
+        tb_step(&b, d, nd, lb, &rb);
+        tb_step(&c, d, nd, UINT32_MAX - 5u + f, &rc);
+        assert_same_tracks(&ra, &rb);
+        assert_same_tracks(&ra, &rc);
+        assert_int_equal(ra.counters.time_discontinuities, 0);
+        assert_int_equal(rc.counters.time_discontinuities, 0);
+        assert_int_equal(rb.counters.time_discontinuities, f == 20 || f == 30);
+        jumps += rb.counters.time_discontinuities;
+        assert_true(rb.dt_s == 1.0f / cfg.frame_rate);
+        assert_true(rc.dt_s == 1.0f / cfg.frame_rate);
         if (f % 7 == 0) {
-            /* repeated, smaller and much smaller frames, and a NULL
-             * argument: refused, the arena untouched */
-            const uint32_t bad[4] = {10 * f, 10 * f - 1, 1, 0};
-            uint32_t i;
             memcpy(snap, a.mem, a.size);
-            for (i = 0; i < 4; i++) {
-                assert_int_equal(gentrack_step(a.trk, d, nd, bad[i], &ra), GENTRACK_ERR_BAD_ARGUMENT);
-                assert_zeroed(&ra);
-            }
-            assert_int_equal(gentrack_step(a.trk, NULL, 3, 10 * f + 1, &ra), GENTRACK_ERR_NULL);
+            assert_int_equal(gentrack_step(a.trk, NULL, 3, f + 2u, &ra), GENTRACK_ERR_NULL);
             assert_zeroed(&ra);
             assert_int_equal(gentrack_check(a.trk), GENTRACK_OK);
             assert_memory_equal(snap, a.mem, a.size);
         }
     }
-    /* gaps are fine */
-    scene_frame(&sc, 40, d, &nd, NULL, NULL);
-    tb_step(&a, d, nd, 100000, &ra);
-    tb_step(&b, d, nd, 100000, &rb);
-    assert_same_result(&ra, &rb);
+    assert_int_equal(jumps, 2);
+    assert_true(ra.n_tracks > 3);
+    /* a skipped label: two frames of time, not a discontinuity */
+    scene_frame(&sc, 41, d, &nd, NULL, NULL);
+    tb_step(&a, d, nd, 42u, &ra);
+    assert_int_equal(ra.counters.time_discontinuities, 0);
+    assert_true(ra.dt_s == 2.0f / cfg.frame_rate);
     t_free(snap);
     tb_close(&a);
     tb_close(&b);
+    tb_close(&c);
+}
+
+/* A step of two frames of time moves a walker's prediction two frames: the
+ * tracker that skips a frame (label gap) keeps every walker's id and ends
+ * within a pixel of the one that saw every frame, while a tracker told the
+ * gap was one frame is further off. Also the clock kinds: a millisecond
+ * clock that wraps is continuous, one that goes back is a discontinuity; a
+ * dt_s that is not a positive number is one too; unknown kinds and a bad
+ * struct_size are refused. */
+static void test_time_steps(void **state)
+{
+    gentrack_config cfg = cfg_small();
+    gentrack_detection d[1];
+    gentrack_result r;
+    gentrack_frame fr;
+    tbox all, skip, wrong;
+    uint32_t f;
+    float x_all = 0.0f, x_skip = 0.0f, x_wrong = 0.0f;
+    (void)state;
+    cfg.confirm_hits = 1;
+    tb_open(&all, &cfg);
+    tb_open(&skip, &cfg);
+    tb_open(&wrong, &cfg);
+    for (f = 0; f < 30; f++) {
+        d[0] = (gentrack_detection){50.0f + 6.0f * (float)f, 200.0f, 40.0f, 100.0f, 0.9f, 0};
+        if (f < 29) {
+            tb_step(&all, d, 1, f + 1u, &r);
+            if (r.n_tracks == 1)
+                x_all = r.tracks[0].x;
+        }
+        if (f % 2 == 0 || f == 29) {
+            tb_step(&skip, d, 1, f + 1u, &r);
+            assert_int_equal(r.n_tracks, 1);
+            assert_int_equal(r.tracks[0].id, 1);
+            x_skip = r.tracks[0].x;
+            tb_step(&wrong, d, 1, f / 2u + 1u + (f == 29), &r);
+            x_wrong = r.tracks[0].x;
+        }
+    }
+    /* the last step (frame 30) from 29 (all), 29 -> 30 after 28 (skip) */
+    tb_step(&all, d, 1, 30u, &r);
+    x_all = r.tracks[0].x;
+    assert_true(fabsf(x_skip - x_all) < 1.0f);
+    assert_true(fabsf(x_wrong - x_all) > fabsf(x_skip - x_all));
+
+    /* clocks */
+    gentrack_frame_init(&fr);
+    assert_int_equal(fr.struct_size, sizeof(gentrack_frame));
+    fr.dets = d;
+    fr.n_dets = 1;
+    fr.time_kind = GENTRACK_TIME_CLOCK_MS;
+    fr.clock_ms = UINT32_MAX - 40u;
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 1); /* the first clock reading */
+    fr.clock_ms += 100u;                                    /* wraps: 100 ms later */
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 0);
+    assert_true(fabsf(r.dt_s - 0.1f) < 1e-6f);
+    fr.clock_ms -= 500u; /* back: a reset */
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 1);
+    assert_true(r.dt_s == 1.0f / cfg.frame_rate);
+    fr.time_kind = GENTRACK_TIME_DT;
+    fr.dt_s = 0.25f;
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 0);
+    assert_true(fabsf(r.dt_s - 0.25f) < 1e-6f);
+    fr.dt_s = NAN;
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 1);
+    fr.dt_s = 1e-9f; /* clamped to 0.05 frames */
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_true(fabsf(r.dt_s - 0.05f / cfg.frame_rate) < 1e-7f);
+    fr.time_kind = 3;
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_ERR_BAD_ARGUMENT);
+    assert_zeroed(&r);
+    fr.time_kind = GENTRACK_TIME_DT;
+    fr.struct_size = 8;
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_ERR_BAD_ARGUMENT);
+    assert_int_equal(gentrack_step_frame(all.trk, NULL, &r), GENTRACK_ERR_NULL);
+    assert_int_equal(gentrack_check(all.trk), GENTRACK_OK);
+    tb_close(&all);
+    tb_close(&skip);
+    tb_close(&wrong);
 }
 
 static void test_null_arguments(void **state)
@@ -1811,6 +1908,7 @@ int main(void)
         cmocka_unit_test_teardown(test_max_detections, teardown),
         cmocka_unit_test_teardown(test_invalid_detections, teardown),
         cmocka_unit_test_teardown(test_frame_order, teardown),
+        cmocka_unit_test_teardown(test_time_steps, teardown),
         cmocka_unit_test_teardown(test_null_arguments, teardown),
         cmocka_unit_test_teardown(test_determinism, teardown),
         cmocka_unit_test_teardown(test_two_trackers_interleaved, teardown),

@@ -134,6 +134,7 @@ static int fx_setup(void **state)
     f->tr.conf = zalloc(FX_T, sizeof(float));
     f->tr.hits = zalloc(FX_T, sizeof(uint32_t));
     f->tr.unmatched = zalloc(FX_T, sizeof(uint32_t));
+    f->tr.lost = zalloc(FX_T, sizeof(float));
     f->tr.det = zalloc(FX_T, sizeof(int32_t));
     f->tr.cls = zalloc(FX_T, sizeof(int32_t));
     f->tr.kind = zalloc(FX_T, sizeof(uint8_t));
@@ -193,6 +194,7 @@ static int fx_teardown(void **state)
     free(f->tr.conf);
     free(f->tr.hits);
     free(f->tr.unmatched);
+    free(f->tr.lost);
     free(f->tr.det);
     free(f->tr.cls);
     free(f->tr.kind);
@@ -243,6 +245,7 @@ static uint32_t add_track(fixture *f, uint32_t id, gentrack_box b, int confirmed
     tr->conf[t] = 0.9f;
     tr->hits[t] = confirmed ? 5u : 1u;
     tr->unmatched[t] = 0;
+    tr->lost[t] = (float)(tr->unmatched[t]);
     tr->det[t] = -1;
     tr->cls[t] = 3;
     tr->kind[t] = kind;
@@ -303,6 +306,7 @@ static void run_update(fixture *f)
     c->remove = f->remove;
     c->desc_len = 0;
     c->coast_frames = gentrack_coast_frames(&f->cfg);
+    c->steps = 1.0f;
     gentrack_update_tracks(c);
 }
 
@@ -968,6 +972,7 @@ static void pso_ctx_motion_only(fixture *f, gentrack_pso_ctx *c)
     c->lambda_s = 0.0f;
     c->lambda_m = 1.0f;
     c->chi = gentrack_pso_constriction(f->cfg.pso_c1, f->cfg.pso_c2);
+    c->steps = 1.0f;
 }
 
 /* eq.4 by hand. Target 0: (100, 100, 30, 40): diagonal 50, eps_nei = 50,
@@ -1690,6 +1695,7 @@ static void test_update_matched(void **state)
     tr->pen[t0] = 0.4f;
     tr->age[t0] = 12.0f;
     tr->unmatched[t0] = 3;
+    tr->lost[t0] = (float)(tr->unmatched[t0]);
     tr->hits[t0] = 5;
     t1 = add_track(f, 2, box(300, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
     t2 = add_track(f, 3, box(500, 100, 30, 40), 0, GENTRACK_TRACK_NEW); /* hits 1 */
@@ -1771,6 +1777,7 @@ static void test_update_unmatched_eq7(void **state)
     tr->pen[0] = 0.999f;
     tr->gbest_fit[0] = 0.0f;
     tr->unmatched[0] = 20;
+    tr->lost[0] = (float)(tr->unmatched[0]);
     run_update(f);
     assert_int_equal(tr->n, 1);
     assert_feq(tr->pen[0], 1.0f);
@@ -1796,6 +1803,7 @@ static void test_update_trust_with_strong_neighbour(void **state)
         tr->pen[0] = 0.1f;
         tr->age[0] = 3.0f;
         tr->unmatched[0] = 2;
+        tr->lost[0] = (float)(tr->unmatched[0]);
         tr->gbest_fit[0] = fgs[c];
         set_neighbours(f, 0, nei, 1);
         add_det(f, box(121, 100, 30, 40), 0.9f);
@@ -1816,6 +1824,7 @@ static void test_update_trust_with_strong_neighbour(void **state)
     tr->pen[0] = 1e-6f;
     tr->age[0] = 1e-5f;
     tr->unmatched[0] = 10;
+    tr->lost[0] = (float)(tr->unmatched[0]);
     tr->gbest_fit[0] = 0.95f; /* zeta = -1 */
     set_neighbours(f, 0, nei, 1);
     add_det(f, box(121, 100, 30, 40), 0.9f);
@@ -1845,6 +1854,7 @@ static void test_update_trust_with_strong_neighbour(void **state)
         tr->pen[0] = 0.1f;
         tr->age[0] = 3.0f;
         tr->unmatched[0] = 2;
+        tr->lost[0] = (float)(tr->unmatched[0]);
         tr->gbest_fit[0] = fg;
         set_neighbours(f, 0, nei, 1);
         add_det(f, box(121, 100, 30, 40), 0.9f);
@@ -1862,6 +1872,7 @@ static void test_update_trust_with_strong_neighbour(void **state)
     add_track(f, 2, box(120, 100, 30, 40), 1, GENTRACK_TRACK_WEAK);
     tr->pen[0] = 0.1f;
     tr->unmatched[0] = 2;
+    tr->lost[0] = (float)(tr->unmatched[0]);
     tr->gbest_fit[0] = 0.9f;
     set_neighbours(f, 0, nei, 1);
     run_update(f);
@@ -1885,9 +1896,12 @@ static void test_update_removal_and_compaction(void **state)
     tr->age[1] = 29.9f;
     tr->gbest_fit[1] = 0.0f;
     tr->unmatched[1] = 5; /* l = 6: Delta_t * 30 = 0.265 -> age 30.17 -> 30 */
+    tr->lost[1] = (float)(tr->unmatched[1]);
     tr->unmatched[4] = gentrack_coast_frames(cfg) - 1;
+    tr->lost[4] = (float)(tr->unmatched[4]);
     tr->gbest_fit[4] = 1.0f; /* Delta_t = 0: only the coast limit removes it */
     tr->unmatched[5] = 3;
+    tr->lost[5] = (float)(tr->unmatched[5]);
     /* track 3's history: a second entry so its velocity is known */
     tr->hist[3 * FX_H + 1] = box(402, 100, 30, 40);
     tr->hist_len[3] = 2;
@@ -2160,6 +2174,7 @@ static void test_update_births_refused(void **state)
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
     add_track(f, 2, box(200, 100, 30, 40), 1, GENTRACK_TRACK_WEAK);
     tr->unmatched[1] = gentrack_coast_frames(&f->cfg) - 1; /* removed this frame: frees a slot */
+    tr->lost[1] = (float)(tr->unmatched[1]);
     add_det(f, box(100, 100, 30, 40), 0.9f);
     for (k = 0; k < 4; k++)
         add_det(f, box(400 + 100 * (float)k, 300, 20, 50), 0.9f);
@@ -2492,7 +2507,7 @@ static void test_velocity_filter_hand(void **state)
     cfg->filter_gain_x = 0.5f;
     cfg->filter_gain_v = 0.25f;
     /* second match, after a gap of one frame: two frames of displacement */
-    gentrack_velocity_filter(cfg, &prev, &pred, &z, 1, 1, &out, v);
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 1, 2.0f, &out, v);
     assert_box_eq(out, z);
     assert_near(v[0], 5.0, 1e-6);  /* (110 - 100) / 2 */
     assert_near(v[1], -2.0, 1e-6); /* (196 - 200) / 2 */
@@ -2500,7 +2515,7 @@ static void test_velocity_filter_hand(void **state)
     /* a later match: innovation (6, -4, 4, -4) */
     v[0] = 4.0f;
     v[1] = 0.0f;
-    gentrack_velocity_filter(cfg, &prev, &pred, &z, 7, 0, &out, v);
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 7, 1.0f, &out, v);
     assert_box_eq(out, box(107, 198, 42, 78));
     assert_near(v[0], 4.0 + 0.25 * 6.0, 1e-6);
     assert_near(v[1], -1.0, 1e-6);
@@ -2509,7 +2524,7 @@ static void test_velocity_filter_hand(void **state)
      * quarter as much: the error spread over four frames */
     v[0] = 4.0f;
     v[1] = 0.0f;
-    gentrack_velocity_filter(cfg, &prev, &pred, &z, 7, 3, &out, v);
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 7, 4.0f, &out, v);
     assert_box_eq(out, box(107, 198, 42, 78));
     assert_near(v[0], 4.0 + 0.25 * 6.0 / 4.0, 1e-6);
     /* alpha 1, beta 0: the detection, the velocity unchanged */
@@ -2518,7 +2533,7 @@ static void test_velocity_filter_hand(void **state)
     v[0] = 4.0f;
     v[1] = 0.5f;
     pred = box(90, 210, 30, 60);
-    gentrack_velocity_filter(cfg, &prev, &pred, &z, 3, 0, &out, v);
+    gentrack_velocity_filter(cfg, &prev, &pred, &z, 3, 1.0f, &out, v);
     assert_box_eq(out, z);
     assert_true(v[0] == 4.0f && v[1] == 0.5f);
 }
@@ -2547,7 +2562,7 @@ static void test_velocity_filter_converges(void **state)
         pred.u += v[0];
         pred.v += v[1];
         prev = b;
-        gentrack_velocity_filter(cfg, &prev, &pred, &z, k, 0, &b, v);
+        gentrack_velocity_filter(cfg, &prev, &pred, &z, k, 1.0f, &b, v);
         if (k > 50) {
             err_raw += fabs(z.u - truth.u) + fabs(z.v - truth.v);
             err_filt += fabs(b.u - truth.u) + fabs(b.v - truth.v);

@@ -423,7 +423,10 @@ static void test_stage_clock(void **state)
         /* an error return reads no clock */
         {
             const uint32_t before = clk.calls;
-            assert_int_equal(gentrack_step(trk, NULL, 0, 5, &res), GENTRACK_ERR_BAD_ARGUMENT);
+            gentrack_frame f;
+            gentrack_frame_init(&f);
+            f.time_kind = 99; /* unknown */
+            assert_int_equal(gentrack_step_frame(trk, &f, &res), GENTRACK_ERR_BAD_ARGUMENT);
             assert_int_equal(clk.calls, before);
         }
         assert_int_equal(gentrack_set_clock(trk, NULL, &clk), GENTRACK_OK);

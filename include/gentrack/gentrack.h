@@ -324,7 +324,7 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
 /* header, tracks, particles, detections, solver, grid, outputs */
 #define GENTRACK_SZ_COMMON_(T, D, S, H, A, W, HI, C, K)                                                      \
     (GENTRACK_SZ_OBJ_(GENTRACK_HEADER_BOUND)                                                                 \
-     + 14u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + 5u * GENTRACK_SZ_OBJ_(16u * (size_t)(T))                   \
+     + 15u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + 5u * GENTRACK_SZ_OBJ_(16u * (size_t)(T))                   \
      + 5u * GENTRACK_SZ_OBJ_(T) + GENTRACK_SZ_OBJ_(16u * (size_t)(T) * (H)) + GENTRACK_SZ_OBJ_(32u * (size_t)(T)) \
      + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (A)) : 0u)                                                 \
      + 4u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S))                                                         \
@@ -460,7 +460,8 @@ typedef struct gentrack_track {
     float age;                  /* X^age in [0, max_age] */
     float confidence;           /* confidence of the last matched detection */
     uint32_t hits;              /* frames matched in total */
-    uint32_t unmatched;         /* consecutive unmatched frames (l of eq.7) */
+    uint32_t unmatched;         /* consecutive unmatched steps (l of eq.7) */
+    float coast_s;              /* seconds since its last match (0 when matched this step) */
     int32_t det_index;          /* index into this frame's input detections, or -1 */
     int32_t class_id;           /* class of the last matched detection */
     uint32_t cluster_id;        /* this frame's cluster (gentrack_result.clusters[id - 1]); 0 in global mode
@@ -506,6 +507,10 @@ typedef struct gentrack_counters {
     uint32_t reidentified;          /* lost tracks matched again by re-identification */
     uint32_t rematched;             /* pairs matched after the association by overlap alone (see
                                        appearance_weight) */
+    uint32_t time_discontinuities;  /* 1 when this step's time did not follow the previous step's
+                                       (see gentrack_frame): the step counted as one nominal frame */
+    uint32_t camera_skipped;        /* tracks the camera motion could not map (their centre left the
+                                       homography's valid side): left as they were */
 } gentrack_counters;
 
 /* One association cluster of this frame: a group of nearby tracks (group
@@ -534,7 +539,8 @@ typedef enum gentrack_stage {
 } gentrack_stage;
 
 typedef struct gentrack_result {
-    uint32_t frame;
+    uint32_t frame;                 /* the caller's label of this step */
+    float dt_s;                     /* seconds this step advanced the tracks by (see gentrack_frame) */
     uint32_t n_tracks;              /* every live track, reported or not */
     const gentrack_track *tracks;   /* ordered by id */
     uint32_t n_events;
@@ -548,13 +554,93 @@ typedef struct gentrack_result {
     uint64_t stage_ticks[GENTRACK_STAGE_COUNT];
 } gentrack_result;
 
+/* How a step says how much time passed since the previous one. */
+typedef enum gentrack_time_kind {
+    GENTRACK_TIME_LABEL = 0,        /* frame labels count nominal frames (1 / frame_rate s each): label
+                                       f after label g is f - g frames later (modulo 2^32) */
+    GENTRACK_TIME_CLOCK_MS = 1,     /* clock_ms is a millisecond clock (modulo 2^32: a 32-bit tick that
+                                       wraps after 49.7 days is fine) */
+    GENTRACK_TIME_DT = 2            /* dt_s is the seconds since the previous step */
+} gentrack_time_kind;
+
+/* A camera motion from the previous frame's pixels to this frame's (the
+ * caller's odometry or image registration): ego-motion compensation. */
+typedef enum gentrack_camera_kind {
+    GENTRACK_CAMERA_NONE = 0,       /* a still camera (or no estimate) */
+    GENTRACK_CAMERA_AFFINE = 1,     /* m[0..5]: x' = m0 x + m1 y + m2, y' = m3 x + m4 y + m5 */
+    GENTRACK_CAMERA_HOMOGRAPHY = 2  /* m[0..8] row-major 3x3: x' = (m0 x + m1 y + m2) / (m6 x + m7 y + m8),
+                                       y' = (m3 x + m4 y + m5) / (m6 x + m7 y + m8) */
+} gentrack_camera_kind;
+
+typedef struct gentrack_camera_motion {
+    uint32_t kind;                  /* gentrack_camera_kind */
+    float m[9];
+} gentrack_camera_motion;
+
+/*
+ * One step's input. gentrack_frame_init() fills the defaults (no
+ * detections, label time, no camera motion); then set what you have.
+ *
+ * Time. The step advances every track by dt seconds: predictions, coasting
+ * and the velocity filter follow the time that passed, so dropped frames and
+ * uneven rates are handled (velocities stay in pixels per nominal frame,
+ * 1 / frame_rate s). dt comes from time_kind: label differences, a
+ * millisecond clock, or dt_s. A time that does not follow the previous
+ * step's is a discontinuity, never an error: a label or clock that did not
+ * move or went backwards (a difference of 0 or of 2^31 and more, modulo
+ * 2^32: a driver reset, a restarted sequence), a dt_s that is not a positive
+ * finite number, or the first clock reading. The step then counts as one
+ * nominal frame and counters.time_discontinuities is 1; the tracks go on.
+ * dt is clamped to [0.05, 10^6] nominal frames.
+ *
+ * Camera motion. Applied first, to every track's box, previous box,
+ * velocity and history: the box's centre is mapped, its size scaled by the
+ * lengths the map gives the image axes there (for a homography, its
+ * Jacobian at the centre), its velocity by the map's linear part. The matrix
+ * must be finite; an affine or a homography whose linear part is singular
+ * (|det| < 1e-6) or flips the image, or a kind out of range, gives
+ * GENTRACK_ERR_BAD_ARGUMENT (the tracker is then unchanged). A track whose
+ * centre maps through a homography's horizon (denominator <= 0) is left as
+ * it was and counted in counters.camera_skipped.
+ */
+typedef struct gentrack_frame {
+    uint32_t struct_size;           /* sizeof(gentrack_frame), set by gentrack_frame_init() */
+    const gentrack_detection *dets; /* may be NULL when n_dets is 0 */
+    uint32_t n_dets;
+    const float *descriptors;       /* NULL, or n_dets * descriptor_len floats (see
+                                       gentrack_step_with_descriptors) */
+    uint32_t frame;                 /* the caller's label, reported back in the result */
+    uint32_t time_kind;             /* gentrack_time_kind */
+    uint32_t clock_ms;              /* with GENTRACK_TIME_CLOCK_MS */
+    float dt_s;                     /* with GENTRACK_TIME_DT */
+    gentrack_camera_motion camera;
+} gentrack_frame;
+
+/* Defaults for a gentrack_frame (does nothing for NULL). Constant time. */
+GENTRACK_API void gentrack_frame_init(gentrack_frame *f);
+
+/*
+ * Runs one step on the frame's input; see gentrack_frame for time and
+ * camera motion. GENTRACK_ERR_NULL for a NULL trk, f or out, or NULL dets
+ * with n_dets > 0; GENTRACK_ERR_BAD_ARGUMENT for a struct_size other than
+ * sizeof(gentrack_frame), an unknown time_kind, an invalid camera motion, or
+ * descriptors without descriptor_len; GENTRACK_ERR_CORRUPT for a damaged
+ * tracker. On error the tracker is unchanged and out is zeroed. Cost: linear
+ * in the live tracks and detections at a fixed density (docs/performance.md).
+ */
+GENTRACK_API gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame *f,
+                                                 gentrack_result *out);
+
 /*
  * Runs one frame: particles (eq.1), PSO (eq.2-4), association (eq.5-6, 12),
  * updates (eq.7-10) and velocity regression. dets may be NULL when n_dets is
- * 0. frame is a caller label that must increase from step to step
- * (GENTRACK_ERR_BAD_ARGUMENT otherwise; the tracker is then unchanged).
- * Invalid detections are skipped and counted, never fatal. On error the
- * tracker is unchanged and out is zeroed.
+ * 0. frame labels count nominal frames (GENTRACK_TIME_LABEL of
+ * gentrack_frame): a label that skips frames advances the tracks by the
+ * frames skipped; one that repeats or goes back is a discontinuity (counted,
+ * the step counts as one frame; never an error). Invalid detections are
+ * skipped and counted, never fatal. On error the tracker is unchanged and
+ * out is zeroed. The same as gentrack_step_frame with only dets, n_dets and
+ * frame set.
  */
 GENTRACK_API gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets,
                                            uint32_t n_dets, uint32_t frame, gentrack_result *out);
