@@ -79,7 +79,10 @@ int main(void)
                 switches++;
         }
     }
-    gentrack_get_diagnostics(trk, &diag);
+    if (gentrack_get_diagnostics(trk, &diag) != GENTRACK_OK) {
+        fprintf(stderr, "gentrack_get_diagnostics failed\n");
+        return 1;
+    }
     printf("gentrack %s: %d frames, %u live tracks, %d id switches, arena %zu of %zu static bytes\n",
            gentrack_version(), FRAMES, (unsigned)res.n_tracks, switches, diag.arena_bytes, sizeof(arena));
     for (w = 0; w < WALKERS; w++)

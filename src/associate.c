@@ -36,11 +36,19 @@ static int track_takes_part(const gentrack_tracks *tr, uint32_t coast_frames, ui
     return tr->lost[t] < (float)coast_frames && gentrack_box_valid(&tr->pred[t]);
 }
 
-/* eq.12 for one pair, r the detection's mask radius. */
-static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
-                        const gentrack_box *det, float r)
+/* eq.12 for track t and detection k of a track that takes part, r the
+ * detection's mask radius; a track matches only its own class unless
+ * match_across_classes is set. */
+static int pair_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_dets *d,
+                   uint32_t k, float r)
 {
-    return track_takes_part(tr, coast_frames, t) && gentrack_pair_within(cfg, &tr->pred[t], det, r);
+    return (cfg->match_across_classes || tr->cls[t] == d->cls[k]) && gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], r);
+}
+
+static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
+                        const gentrack_dets *d, uint32_t k, float r)
+{
+    return track_takes_part(tr, coast_frames, t) && pair_ok(cfg, tr, t, d, k, r);
 }
 
 /* The eq.12 radius of every detection, once per frame. */
@@ -104,7 +112,7 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
         for (j = 0; j < nc; j++) {
             const uint32_t k = sc->cols[j];
             row[j] = INFINITY;
-            if (part && gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], sc->det_r[k])) {
+            if (part && pair_ok(cfg, tr, t, d, k, sc->det_r[k])) {
                 sc->row_pos[m] = j;
                 sc->row_det[m++] = k;
             }
@@ -153,7 +161,7 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
         if (!track_takes_part(tr, coast_frames, i))
             continue;
         for (j = 0; j < D; j++)
-            if (gentrack_pair_within(cfg, &tr->pred[i], &d->box[j], sc->det_r[j]))
+            if (pair_ok(cfg, tr, i, d, j, sc->det_r[j]))
                 uf_union(sc->uf, i, T + j);
     }
     ctr->mask_tests += T * D;
@@ -189,7 +197,7 @@ static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr,
                 continue;
             for (b = 0; b < nc; b++) {
                 const uint32_t k = cols[b];
-                if (!gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], sc->det_r[k]))
+                if (!pair_ok(cfg, tr, t, d, k, sc->det_r[k]))
                     continue;
                 sc->pairs[n].row = (uint16_t)a;
                 sc->pairs[n].col = (uint16_t)b;
@@ -385,7 +393,7 @@ static int32_t best_leftover_track(const gentrack_config *cfg, const gentrack_tr
     uint32_t t;
     for (t = 0; t < tr->n; t++) {
         float iou;
-        if (tr->det[t] >= 0 || !pair_allowed(cfg, tr, coast_frames, t, &d->box[k], r[k]))
+        if (tr->det[t] >= 0 || !pair_allowed(cfg, tr, coast_frames, t, d, k, r[k]))
             continue;
         iou = gentrack_box_iou(&tr->pred[t], &d->box[k]);
         if (iou >= bi && gentrack_pair_cost(cfg, p, t, &d->box[k], d->conf[k], tr->pen[t]) <= cfg->cost_ceiling) {
@@ -414,7 +422,7 @@ void gentrack_associate_leftovers(const gentrack_config *cfg, gentrack_tracks *t
             continue;
         /* the detection must be the track's best leftover as well */
         for (j = 0; j < d->n && mutual; j++)
-            if (j != k && d->track[j] < 0 && pair_allowed(cfg, tr, coast_frames, (uint32_t)t, &d->box[j], r[j]) &&
+            if (j != k && d->track[j] < 0 && pair_allowed(cfg, tr, coast_frames, (uint32_t)t, d, j, r[j]) &&
                 gentrack_box_iou(&tr->pred[t], &d->box[j]) > gentrack_box_iou(&tr->pred[t], &d->box[k]))
                 mutual = 0;
         if (!mutual)

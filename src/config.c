@@ -11,6 +11,7 @@ void gentrack_config_default(gentrack_config *cfg)
     if (!cfg)
         return;
     memset(cfg, 0, sizeof(*cfg));
+    cfg->struct_size = (uint32_t)sizeof(*cfg);
     /* capacities: a host-sized default (MOTChallenge 1080p, crowds of a few
      * hundred); firmware lowers them (docs/memory.md). */
     cfg->max_targets = 256;
@@ -92,6 +93,9 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->reid_radius = 3.0f;
 
     cfg->n_entrances = 0;
+    cfg->match_across_classes = 0;
+    cfg->id_base = 1;
+    cfg->id_stride = 1;
     cfg->seed = 0x9e3779b97f4a7c15ull;
 }
 
@@ -130,6 +134,8 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
 
     if (!cfg)
         return GENTRACK_ERR_NULL;
+    if (cfg->struct_size != sizeof(gentrack_config))
+        return GENTRACK_ERR_CFG_VERSION;
     if (!in_range_u32(cfg->max_targets, 1, GENTRACK_MAX_TARGETS_LIMIT))
         return GENTRACK_ERR_CFG_MAX_TARGETS;
     if (!in_range_u32(cfg->max_detections, 1, GENTRACK_MAX_DETECTIONS_LIMIT))
@@ -213,6 +219,8 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         if (!isfinite(r->x) || !isfinite(r->y) || !finite_nonneg(r->w) || !finite_nonneg(r->h))
             return GENTRACK_ERR_CFG_ENTRANCES;
     }
+    if (cfg->id_base == 0 || cfg->id_stride == 0)
+        return GENTRACK_ERR_CFG_IDS;
     return GENTRACK_OK;
 }
 

@@ -32,6 +32,9 @@ endif
 # particle loops vectorise: sqrtf becomes one instruction and a select after
 # an arithmetic operation no longer has to stay a branch.
 gentrack_c_args += cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno', '-fno-trapping-math')
+if not get_option('status_strings')
+  gentrack_c_args += '-DGENTRACK_NO_STATUS_STRINGS=1'
+endif
 
 install_headers('../include/gentrack/gentrack.h', subdir : 'gentrack')
 

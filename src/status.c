@@ -14,6 +14,14 @@ uint32_t gentrack_version_number(void)
     return GENTRACK_VERSION_NUMBER;
 }
 
+#ifdef GENTRACK_NO_STATUS_STRINGS
+/* Built without the status sentences (-Dstatus_strings=false): a few KB of
+ * flash saved; the codes are the documented numbers in gentrack.h. */
+const char *gentrack_strerror(gentrack_status status)
+{
+    return status == GENTRACK_OK ? "success" : "gentrack error (status strings left out of this build)";
+}
+#else
 const char *gentrack_strerror(gentrack_status status)
 {
     switch (status) {
@@ -72,7 +80,12 @@ const char *gentrack_strerror(gentrack_status status)
     case GENTRACK_ERR_CFG_APPEARANCE:
         return "config: appearance_weight in [0, 1], appearance_distance in (0, 2], appearance_rate in (0, 1], "
                "reid_s in [0, 3600], reid_similarity in [0, 1], reid_radius in (0, 100]";
+    case GENTRACK_ERR_CFG_VERSION:
+        return "config: struct_size is not sizeof(gentrack_config) (built against another gentrack.h, or not "
+               "filled by gentrack_config_default)";
+    case GENTRACK_ERR_CFG_IDS: return "config: id_base and id_stride must be at least 1";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";
 }
+#endif

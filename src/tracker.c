@@ -181,7 +181,7 @@ static void tracker_clear_state(gentrack_tracker *trk)
     gentrack_grid_clear(&trk->grid);
     trk->tracks.n = 0;
     trk->dets.n = 0;
-    trk->next_id = 1;
+    trk->next_id = trk->cfg.id_base;
     trk->frames = 0;
     trk->last_frame = 0;
     trk->last_clock_ms = 0;
@@ -283,7 +283,11 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
         expect.out_tracks != trk->out_tracks || expect.out_events != trk->out_events ||
         expect.event_cap != trk->event_cap)
         return GENTRACK_ERR_CORRUPT;
-    if (trk->tracks.n > trk->tracks.cap || trk->dets.n > trk->dets.cap || trk->next_id == 0)
+    /* next_id 0 means every id was given (births stop); otherwise it lies
+     * on the id_base + k * id_stride lattice */
+    if (trk->tracks.n > trk->tracks.cap || trk->dets.n > trk->dets.cap ||
+        (trk->next_id != 0 && (trk->next_id < trk->cfg.id_base ||
+                               (trk->next_id - trk->cfg.id_base) % trk->cfg.id_stride != 0)))
         return GENTRACK_ERR_CORRUPT;
     /* the grid's dimensions follow from the config */
     if (trk->grid.cell != trk->cfg.grid_cell ||

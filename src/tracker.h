@@ -22,7 +22,7 @@ struct gentrack_tracker {
     const void *arena;          /* the caller's buffer; the tracker starts there */
     gentrack_config cfg;
     gentrack_lanes rng;
-    uint32_t next_id;           /* ids start at 1 and are never reused */
+    uint32_t next_id;           /* the next track id (id_base + k id_stride); 0: none left. Never reused */
     uint32_t frames;            /* steps since init or reset */
     uint32_t last_frame;        /* label of the last step */
     uint32_t last_clock_ms;     /* clock of the last step that gave one */

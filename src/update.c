@@ -245,7 +245,8 @@ static int best_reid(const gentrack_update_ctx *c, uint32_t *bt, uint32_t *bk)
             const gentrack_box *b = &d->box[k];
             const float g = cfg->size_gate;
             float s;
-            if (d->track[k] >= 0 || d->conf[k] < cfg->birth_confidence || !d->has_desc[k])
+            if (d->track[k] >= 0 || d->conf[k] < cfg->birth_confidence || !d->has_desc[k] ||
+                (!cfg->match_across_classes && d->cls[k] != tr->cls[t]))
                 continue;
             if (g > 0.0f && (b->h > g * tr->box[t].h || tr->box[t].h > g * b->h))
                 continue;
@@ -293,12 +294,18 @@ static void birth(gentrack_update_ctx *c, uint32_t k)
     gentrack_tracks *tr = c->tr;
     const uint32_t H = c->cfg->history_len;
     const uint32_t t = tr->n;
+    const uint32_t id = *c->next_id, stride = c->cfg->id_stride;
     if (t >= tr->cap) {
         c->ctr->births_refused++;
         return;
     }
+    if (id == 0) {
+        c->ctr->ids_exhausted++; /* every id up to 2^32 - 1 was given: none is reused */
+        return;
+    }
     tr->n++;
-    tr->id[t] = (*c->next_id)++;
+    tr->id[t] = id;
+    *c->next_id = UINT32_MAX - id < stride ? 0u : id + stride; /* 0: none left */
     tr->box[t] = c->d->box[k];
     tr->prev[t] = c->d->box[k];
     tr->pred[t] = c->d->box[k];

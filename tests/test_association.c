@@ -152,6 +152,8 @@ static void put_track(gentrack_tracker *st, uint32_t t, gentrack_box box, gentra
     tr->pred[t] = pred;
     tr->pen[t] = pen;
     tr->unmatched[t] = 0; /* a track coasting past max_coast_s takes no part */
+    tr->lost[t] = 0.0f;
+    tr->cls[t] = 0;       /* the detections' class: a track matches its own class */
     tr->det[t] = -1;
     tr->cluster[t] = 0;
     for (s = 0; s < S; s++) {
@@ -176,6 +178,8 @@ static void put_track_exact(gentrack_tracker *st, uint32_t t, gentrack_box b, fl
     tr->pred[t] = b;
     tr->pen[t] = pen;
     tr->unmatched[t] = 0; /* a track coasting past max_coast_s takes no part */
+    tr->lost[t] = 0.0f;
+    tr->cls[t] = 0;       /* the detections' class: a track matches its own class */
     tr->det[t] = -1;
     tr->cluster[t] = 0;
     for (s = 0; s < S; s++) {

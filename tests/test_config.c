@@ -63,6 +63,10 @@ static void test_defaults_sum_to_one(void **state)
 static void test_capacities(void **state)
 {
     (void)state;
+    EXPECT(struct_size, 0, GENTRACK_ERR_CFG_VERSION);
+    EXPECT(struct_size, sizeof(gentrack_config) - 8u, GENTRACK_ERR_CFG_VERSION);
+    EXPECT(id_base, 0, GENTRACK_ERR_CFG_IDS);
+    EXPECT(id_stride, 0, GENTRACK_ERR_CFG_IDS);
     EXPECT(max_targets, 0, GENTRACK_ERR_CFG_MAX_TARGETS);
     EXPECT(max_targets, GENTRACK_MAX_TARGETS_LIMIT + 1, GENTRACK_ERR_CFG_MAX_TARGETS);
     EXPECT(max_targets, UINT32_MAX, GENTRACK_ERR_CFG_MAX_TARGETS);

@@ -438,6 +438,103 @@ static void test_stage_clock(void **state)
     }
 }
 
+
+/* A small tracker for the identity tests. */
+static gentrack_tracker *open_small(gentrack_config *c, void **mem)
+{
+    gentrack_tracker *trk;
+    size_t need;
+    c->max_targets = 8;
+    c->max_detections = 8;
+    c->image_width = 640;
+    c->image_height = 480;
+    c->confirm_hits = 1;
+    need = gentrack_mem_size(c);
+    *mem = malloc(need);
+    assert_non_null(*mem);
+    assert_int_equal(gentrack_init(&trk, c, *mem, need), GENTRACK_OK);
+    return trk;
+}
+
+/* Detections of another class never match a track by default (a person
+ * and a cart in the same place), unless match_across_classes is set. */
+static void test_classes(void **state)
+{
+    int across;
+    (void)state;
+    for (across = 0; across <= 1; across++) {
+        gentrack_config c;
+        gentrack_result r;
+        gentrack_detection d = {200, 150, 40, 100, 0.9f, 0};
+        void *mem;
+        gentrack_tracker *trk;
+        uint32_t f;
+        gentrack_config_default(&c);
+        c.match_across_classes = (uint32_t)across;
+        trk = open_small(&c, &mem);
+        for (f = 1; f <= 3; f++)
+            assert_int_equal(gentrack_step(trk, &d, 1, f, &r), GENTRACK_OK);
+        assert_int_equal(r.n_tracks, 1);
+        d.class_id = 7; /* the same box, another class */
+        assert_int_equal(gentrack_step(trk, &d, 1, 4, &r), GENTRACK_OK);
+        if (across) {
+            assert_int_equal(r.n_tracks, 1);
+            assert_int_equal(r.tracks[0].det_index, 0);
+            assert_int_equal(r.tracks[0].class_id, 7);
+        } else {
+            assert_int_equal(r.n_tracks, 2); /* the person coasts, the cart is born */
+            assert_int_equal(r.tracks[0].id, 1);
+            assert_int_equal(r.tracks[0].det_index, -1);
+            assert_int_equal(r.tracks[1].det_index, 0);
+            assert_int_equal(r.tracks[1].class_id, 7);
+        }
+        free(mem);
+    }
+}
+
+/* Ids follow id_base + k id_stride; when the next one would pass 2^32 - 1,
+ * births stop and are counted, ids are never reused, the tracker goes on. */
+static void test_id_base_stride(void **state)
+{
+    gentrack_config c;
+    gentrack_result r;
+    gentrack_detection d[3] = {{50, 50, 40, 100, 0.9f, 0}, {250, 50, 40, 100, 0.9f, 0}, {450, 50, 40, 100, 0.9f, 0}};
+    void *mem;
+    gentrack_tracker *trk;
+    (void)state;
+    gentrack_config_default(&c);
+    c.id_base = 3;
+    c.id_stride = 4;
+    trk = open_small(&c, &mem);
+    assert_int_equal(gentrack_step(trk, d, 3, 1, &r), GENTRACK_OK);
+    assert_int_equal(r.n_tracks, 3);
+    assert_int_equal(r.tracks[0].id, 3);
+    assert_int_equal(r.tracks[1].id, 7);
+    assert_int_equal(r.tracks[2].id, 11);
+    free(mem);
+
+    gentrack_config_default(&c);
+    c.id_base = UINT32_MAX - 5u;
+    c.id_stride = 4;
+    trk = open_small(&c, &mem);
+    assert_int_equal(gentrack_step(trk, d, 3, 1, &r), GENTRACK_OK);
+    assert_int_equal(r.n_tracks, 2);
+    assert_int_equal(r.tracks[0].id, UINT32_MAX - 5u);
+    assert_int_equal(r.tracks[1].id, UINT32_MAX - 1u);
+    assert_int_equal(r.counters.ids_exhausted, 1);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    assert_int_equal(gentrack_step(trk, d, 3, 2, &r), GENTRACK_OK);
+    assert_int_equal(r.n_tracks, 2); /* the two keep their ids, the third finds none */
+    assert_int_equal(r.tracks[0].id, UINT32_MAX - 5u);
+    assert_int_equal(r.tracks[1].id, UINT32_MAX - 1u);
+    assert_int_equal(r.counters.ids_exhausted, 1);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    assert_int_equal(gentrack_reset(trk), GENTRACK_OK); /* reset gives the ids back from id_base */
+    assert_int_equal(gentrack_step(trk, d, 1, 1, &r), GENTRACK_OK);
+    assert_int_equal(r.tracks[0].id, UINT32_MAX - 5u);
+    free(mem);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -452,6 +549,8 @@ int main(void)
         cmocka_unit_test(test_size_bound_and_monotone),
         cmocka_unit_test(test_static_arena),
         cmocka_unit_test(test_absurd_capacities),
+        cmocka_unit_test(test_classes),
+        cmocka_unit_test(test_id_base_stride),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -208,8 +208,8 @@ int main(int argc, char **argv)
             gentrack_tracker *trk = nullptr;
             if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)
                 die(std::string("gentrack_init: ") + gentrack_strerror(st));
-            if (stages)
-                (void)gentrack_set_clock(trk, now_ns, nullptr);
+            if (stages && gentrack_set_clock(trk, now_ns, nullptr) != GENTRACK_OK)
+                die("gentrack_set_clock failed");
             std::vector<double> ms;
             std::vector<std::vector<double>> stage_ms(GENTRACK_STAGE_COUNT);
             ms.reserve(by_frame.size());

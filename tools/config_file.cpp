@@ -98,6 +98,10 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, reid_s, "seconds a track lost past max_coast_s can still be re-identified (0: never)"),
     GTK_FIELD(F32, reid_similarity, "cosine similarity a detection needs to re-identify a lost track"),
     GTK_FIELD(F32, reid_radius, "re-identification radius: detection diagonals x (1 + seconds lost)"),
+    // identity
+    GTK_FIELD(U32, match_across_classes, "1: detections of any class may match a track (0: its own class only)"),
+    GTK_FIELD(U32, id_base, "first track id (>= 1)"),
+    GTK_FIELD(U32, id_stride, "ids go id_base, id_base + id_stride, ... (>= 1; several cameras: base k, stride n)"),
     // entrances: n_entrances comes after the entrance keys (each raises it)
     GTK_ENTRANCE(0),
     GTK_ENTRANCE(1),
@@ -119,12 +123,14 @@ constexpr std::size_t field_size(FieldType t)
 
 // The table covers gentrack_config exactly: no two entries overlap and their
 // sizes add up to the struct's size, so a field added to the struct without a
-// table entry (or a typo'd offset) fails to compile.
+// table entry (or a typo'd offset) fails to compile. struct_size is the one
+// field a file does not set (gentrack_config_default does).
+static_assert(offsetof(gentrack_config, struct_size) == 0, "struct_size comes first");
 constexpr bool table_covers_config()
 {
-    std::size_t total = 0;
+    std::size_t total = sizeof(uint32_t); // struct_size
     for (const ConfigField &a : kFields) {
-        if (a.offset + field_size(a.type) > sizeof(gentrack_config))
+        if (a.offset < sizeof(uint32_t) || a.offset + field_size(a.type) > sizeof(gentrack_config))
             return false;
         for (const ConfigField &b : kFields)
             if (&a != &b && a.offset < b.offset + field_size(b.type) && b.offset < a.offset + field_size(a.type))
@@ -375,6 +381,7 @@ void apply_config_file(const std::string &path, gentrack_config &cfg, bool valid
 {
     const std::vector<std::string> lines = read_text_lines(path);
     gentrack_config next = cfg;
+    next.struct_size = sizeof(gentrack_config); // this tool's header: files do not carry it
     for (std::size_t i = 0; i < lines.size(); i++) {
         const std::string prefix = path + ":" + std::to_string(i + 1) + ": ";
         const std::string_view text = trim(lines[i]);

@@ -451,8 +451,8 @@ int run(const Options &o)
     std::vector<uint64_t> arena;
     gentrack_tracker *trk = make_tracker(cfg, o, arena);
     app.out_len = cfg.descriptor_len;
-    if (appearance)
-        gentrack_set_appearance(trk, describe_cb, &app);
+    if (appearance && gentrack_set_appearance(trk, describe_cb, &app) != GENTRACK_OK)
+        die("gentrack_set_appearance failed (descriptor_len is 0?)");
     if (!o.quiet)
         std::cerr << "gentrack-demo: " << seq.name << ", " << seq.seq_length << " frames " << seq.width << "x"
                   << seq.height << ", " << dets.rows.size() << " detections; "
@@ -551,8 +551,9 @@ int run(const Options &o)
         video.release();
 
     if (!o.quiet) {
-        gentrack_diagnostics diag;
-        gentrack_get_diagnostics(trk, &diag);
+        gentrack_diagnostics diag{};
+        if (gentrack_get_diagnostics(trk, &diag) != GENTRACK_OK)
+            die("gentrack_get_diagnostics failed");
         std::fprintf(stderr,
                      "frames %zu | tracks born %zu, confirmed %zu, ids in results %zu\n"
                      "tracker %.3f ms/frame median, %.3f p90 (without HoG) | HoG %.1f s (%llu boxes) | I/O %.1f s\n"

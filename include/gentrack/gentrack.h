@@ -32,6 +32,17 @@ extern "C" {
 #define GENTRACK_API
 #endif
 
+/* Calls whose status must be looked at (nanopb's checkreturn): the compiler
+ * warns when the result is dropped. Define GENTRACK_NODISCARD empty before
+ * including this header to turn it off. */
+#ifndef GENTRACK_NODISCARD
+#if defined(__GNUC__) && (__GNUC__ >= 4)
+#define GENTRACK_NODISCARD __attribute__((warn_unused_result))
+#else
+#define GENTRACK_NODISCARD
+#endif
+#endif
+
 /* ---- version ----------------------------------------------------------- */
 
 #define GENTRACK_VERSION_MAJOR 0
@@ -52,49 +63,52 @@ GENTRACK_API uint32_t gentrack_version_number(void);
  * field that is wrong, so a caller can report it without guessing. */
 typedef enum gentrack_status {
     GENTRACK_OK = 0,
-    GENTRACK_ERR_NULL,              /* a required pointer argument is NULL */
-    GENTRACK_ERR_MEM_TOO_SMALL,     /* arena smaller than gentrack_mem_size() */
-    GENTRACK_ERR_MEM_MISALIGNED,    /* arena not aligned to GENTRACK_ARENA_ALIGN */
-    GENTRACK_ERR_OVERFLOW,          /* the configuration's arena size overflows size_t */
-    GENTRACK_ERR_CORRUPT,           /* invariant check failed: memory was overwritten */
-    GENTRACK_ERR_BAD_ARGUMENT,      /* a non-config argument is out of its documented range */
+    GENTRACK_ERR_NULL = 1,              /* a required pointer argument is NULL */
+    GENTRACK_ERR_MEM_TOO_SMALL = 2,     /* arena smaller than gentrack_mem_size() */
+    GENTRACK_ERR_MEM_MISALIGNED = 3,    /* arena not aligned to GENTRACK_ARENA_ALIGN */
+    GENTRACK_ERR_OVERFLOW = 4,          /* the configuration's arena size overflows size_t */
+    GENTRACK_ERR_CORRUPT = 5,           /* invariant check failed: memory was overwritten */
+    GENTRACK_ERR_BAD_ARGUMENT = 6,      /* a non-config argument is out of its documented range */
     /* configuration: capacities */
-    GENTRACK_ERR_CFG_MAX_TARGETS,   /* max_targets not in [1, GENTRACK_MAX_TARGETS_LIMIT] */
-    GENTRACK_ERR_CFG_MAX_DETECTIONS,/* max_detections not in [1, GENTRACK_MAX_DETECTIONS_LIMIT] */
-    GENTRACK_ERR_CFG_PARTICLES,     /* particles not in [1, GENTRACK_PARTICLES_LIMIT] */
-    GENTRACK_ERR_CFG_PSO_ITERATIONS,/* pso_iterations > GENTRACK_PSO_ITERATIONS_LIMIT */
-    GENTRACK_ERR_CFG_HISTORY,       /* history_len not in [2, LIMIT] or regression_window not in [1, history_len] */
-    GENTRACK_ERR_CFG_DESCRIPTOR,    /* descriptor_len > GENTRACK_DESCRIPTOR_LIMIT */
-    GENTRACK_ERR_CFG_IMAGE_SIZE,    /* image_width/height not in [1, GENTRACK_IMAGE_LIMIT] */
-    GENTRACK_ERR_CFG_GRID_CELL,     /* grid_cell is 0, larger than the image, or makes the grid too large */
-    GENTRACK_ERR_CFG_SOLVER_CAPACITY,/* solver_capacity > GENTRACK_SOLVER_LIMIT */
-    GENTRACK_ERR_CFG_MAX_AGE,       /* max_age not in [1, GENTRACK_MAX_AGE_LIMIT] */
-    GENTRACK_ERR_CFG_CONFIRM_HITS,  /* confirm_hits not in [1, max_age] */
-    GENTRACK_ERR_CFG_MAX_COAST,     /* max_coast_s not in (0, GENTRACK_MAX_COAST_S_LIMIT] */
-    GENTRACK_ERR_CFG_ASSOC_MODE,    /* assoc_mode unknown, region grid not in [1, 16] x [1, 16], or
+    GENTRACK_ERR_CFG_MAX_TARGETS = 7,   /* max_targets not in [1, GENTRACK_MAX_TARGETS_LIMIT] */
+    GENTRACK_ERR_CFG_MAX_DETECTIONS = 8,/* max_detections not in [1, GENTRACK_MAX_DETECTIONS_LIMIT] */
+    GENTRACK_ERR_CFG_PARTICLES = 9,     /* particles not in [1, GENTRACK_PARTICLES_LIMIT] */
+    GENTRACK_ERR_CFG_PSO_ITERATIONS = 10,/* pso_iterations > GENTRACK_PSO_ITERATIONS_LIMIT */
+    GENTRACK_ERR_CFG_HISTORY = 11,       /* history_len not in [2, LIMIT] or regression_window not in [1, history_len] */
+    GENTRACK_ERR_CFG_DESCRIPTOR = 12,    /* descriptor_len > GENTRACK_DESCRIPTOR_LIMIT */
+    GENTRACK_ERR_CFG_IMAGE_SIZE = 13,    /* image_width/height not in [1, GENTRACK_IMAGE_LIMIT] */
+    GENTRACK_ERR_CFG_GRID_CELL = 14,     /* grid_cell is 0, larger than the image, or makes the grid too large */
+    GENTRACK_ERR_CFG_SOLVER_CAPACITY = 15,/* solver_capacity > GENTRACK_SOLVER_LIMIT */
+    GENTRACK_ERR_CFG_MAX_AGE = 16,       /* max_age not in [1, GENTRACK_MAX_AGE_LIMIT] */
+    GENTRACK_ERR_CFG_CONFIRM_HITS = 17,  /* confirm_hits not in [1, max_age] */
+    GENTRACK_ERR_CFG_MAX_COAST = 18,     /* max_coast_s not in (0, GENTRACK_MAX_COAST_S_LIMIT] */
+    GENTRACK_ERR_CFG_ASSOC_MODE = 19,    /* assoc_mode unknown, region grid not in [1, 16] x [1, 16], or
                                        shared_top_n > solver_capacity */
     /* configuration: weights and thresholds (each must be finite) */
-    GENTRACK_ERR_CFG_SAMPLING,      /* eq.1: eps_x/eps_v/umax/vmax < 0, or lambda_x + lambda_v != 1 */
-    GENTRACK_ERR_CFG_PSO_WEIGHTS,   /* eq.2: sigma_h + sigma_p + sigma_i != 1 or one is negative */
-    GENTRACK_ERR_CFG_FITNESS_WEIGHTS,/* eq.3: lambda_s + lambda_m != 1 or one is negative, or motion_norm <= 0 */
-    GENTRACK_ERR_CFG_SOCIAL,        /* eq.4: xi_p + xi_v != 1, or nei_radius <= 0 */
-    GENTRACK_ERR_CFG_PSO_COEFFS,    /* PSO: c1 + c2 must exceed 4 (Clerc-Kennedy constriction) */
-    GENTRACK_ERR_CFG_COST_WEIGHTS,  /* eq.5: lambda_p + lambda_d + lambda_h != 1 or one is negative */
-    GENTRACK_ERR_CFG_MOTION_COST,   /* eq.6: sigma_u + sigma_d != 1, or iou_height_weight not in [0,1] */
-    GENTRACK_ERR_CFG_COST_CEILING,  /* cost_ceiling not in (0, 1] */
-    GENTRACK_ERR_CFG_WEAK_UPDATE,   /* eq.7-9: rho_re/sigma_g/entrance_penalty not in [0,1], eta <= 1, delta_d not in [-1,1], tau_v < 0 */
-    GENTRACK_ERR_CFG_GRID_INFLATE,  /* eq.11: grid_inflate not in [0, 4] */
-    GENTRACK_ERR_CFG_MASK_RADIUS,   /* eq.12: lambda_D must be > 1 (and finite) */
-    GENTRACK_ERR_CFG_LIFECYCLE,     /* birth_confidence / report_penalty not in [0,1], or report_coast_s
+    GENTRACK_ERR_CFG_SAMPLING = 20,      /* eq.1: eps_x/eps_v/umax/vmax < 0, or lambda_x + lambda_v != 1 */
+    GENTRACK_ERR_CFG_PSO_WEIGHTS = 21,   /* eq.2: sigma_h + sigma_p + sigma_i != 1 or one is negative */
+    GENTRACK_ERR_CFG_FITNESS_WEIGHTS = 22,/* eq.3: lambda_s + lambda_m != 1 or one is negative, or motion_norm <= 0 */
+    GENTRACK_ERR_CFG_SOCIAL = 23,        /* eq.4: xi_p + xi_v != 1, or nei_radius <= 0 */
+    GENTRACK_ERR_CFG_PSO_COEFFS = 24,    /* PSO: c1 + c2 must exceed 4 (Clerc-Kennedy constriction) */
+    GENTRACK_ERR_CFG_COST_WEIGHTS = 25,  /* eq.5: lambda_p + lambda_d + lambda_h != 1 or one is negative */
+    GENTRACK_ERR_CFG_MOTION_COST = 26,   /* eq.6: sigma_u + sigma_d != 1, or iou_height_weight not in [0,1] */
+    GENTRACK_ERR_CFG_COST_CEILING = 27,  /* cost_ceiling not in (0, 1] */
+    GENTRACK_ERR_CFG_WEAK_UPDATE = 28,   /* eq.7-9: rho_re/sigma_g/entrance_penalty not in [0,1], eta <= 1, delta_d not in [-1,1], tau_v < 0 */
+    GENTRACK_ERR_CFG_GRID_INFLATE = 29,  /* eq.11: grid_inflate not in [0, 4] */
+    GENTRACK_ERR_CFG_MASK_RADIUS = 30,   /* eq.12: lambda_D must be > 1 (and finite) */
+    GENTRACK_ERR_CFG_LIFECYCLE = 31,     /* birth_confidence / report_penalty not in [0,1], or report_coast_s
                                        not in [0, max_coast_s] */
-    GENTRACK_ERR_CFG_ENTRANCES,     /* n_entrances > GENTRACK_MAX_ENTRANCES or an area is not finite */
-    GENTRACK_ERR_CFG_FRAME_RATE,    /* frame_rate not in [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] */
-    GENTRACK_ERR_CFG_MOTION_MODEL,  /* velocity_model / coast_model unknown, or filter_gain_x not in (0, 1]
+    GENTRACK_ERR_CFG_ENTRANCES = 32,     /* n_entrances > GENTRACK_MAX_ENTRANCES or an area is not finite */
+    GENTRACK_ERR_CFG_FRAME_RATE = 33,    /* frame_rate not in [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] */
+    GENTRACK_ERR_CFG_MOTION_MODEL = 34,  /* velocity_model / coast_model unknown, or filter_gain_x not in (0, 1]
                                        or filter_gain_v not in [0, 1] */
-    GENTRACK_ERR_CFG_APPEARANCE,    /* appearance_weight not in [0, 1], appearance_distance not in (0, 2],
+    GENTRACK_ERR_CFG_APPEARANCE = 35,    /* appearance_weight not in [0, 1], appearance_distance not in (0, 2],
                                        appearance_rate not in (0, 1], reid_s not in [0, GENTRACK_MAX_COAST_S_LIMIT],
                                        reid_similarity not in [0, 1] or reid_radius not in (0, 100] */
-    GENTRACK_STATUS_COUNT_          /* not a status: number of codes */
+    GENTRACK_ERR_CFG_VERSION = 36,     /* cfg->struct_size is not sizeof(gentrack_config): the caller was built
+                                       against another gentrack.h (or did not call gentrack_config_default) */
+    GENTRACK_ERR_CFG_IDS = 37,         /* id_base or id_stride is 0 */
+    GENTRACK_STATUS_COUNT_ = 38         /* not a status: number of codes */
 } gentrack_status;
 
 /* A short English sentence for a status; never NULL (unknown codes get a
@@ -162,6 +176,9 @@ typedef struct gentrack_rect {
 /* Every capacity and every tunable of the tracker. gentrack_config_default()
  * fills all fields; docs/parameters.md maps each to the paper's symbol. */
 typedef struct gentrack_config {
+    uint32_t struct_size;       /* sizeof(gentrack_config) of the caller's header, set by
+                                   gentrack_config_default(): a library built from another header
+                                   refuses the struct (GENTRACK_ERR_CFG_VERSION) instead of misreading it */
     /* capacities: they fix the arena size */
     uint32_t max_targets;       /* live tracks at once (k) */
     uint32_t max_detections;    /* detections per frame (D); more are dropped by lowest confidence */
@@ -257,6 +274,16 @@ typedef struct gentrack_config {
     float reid_radius;          /* ... and its centre within reid_radius detection diagonals x
                                    (1 + seconds lost) of the track's last position */
 
+    /* identity */
+    uint32_t match_across_classes; /* 0 (default): a track matches only detections of the class it was
+                                   last matched to, so one tracker follows people and carts apart;
+                                   1: class_id is carried, not used for matching */
+    uint32_t id_base;           /* the first track id (>= 1) */
+    uint32_t id_stride;         /* ids go id_base, id_base + id_stride, ... (>= 1): trackers for several
+                                   cameras with bases 1..n and stride n never share an id. When the next
+                                   id would pass 2^32 - 1, births stop (counters.ids_exhausted): ids
+                                   are never reused */
+
     uint32_t n_entrances;       /* entrance areas in use (<= GENTRACK_MAX_ENTRANCES) */
     gentrack_rect entrances[GENTRACK_MAX_ENTRANCES];
 
@@ -268,7 +295,7 @@ typedef struct gentrack_config {
 GENTRACK_API void gentrack_config_default(gentrack_config *cfg);
 
 /* GENTRACK_OK, or the code naming the first field that is wrong. */
-GENTRACK_API gentrack_status gentrack_config_validate(const gentrack_config *cfg);
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_config_validate(const gentrack_config *cfg);
 
 /* ---- memory ------------------------------------------------------------------ */
 
@@ -360,13 +387,13 @@ typedef struct gentrack_tracker gentrack_tracker;
  * to NULL (when trk is not NULL) and mem is left untouched. The arena may be
  * reused by calling gentrack_init() again; there is nothing to free.
  */
-GENTRACK_API gentrack_status gentrack_init(gentrack_tracker **trk, const gentrack_config *cfg,
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_init(gentrack_tracker **trk, const gentrack_config *cfg,
                                            void *mem, size_t size);
 
 /* Forgets every track, ids and frame numbers, and re-seeds the PRNG with the
  * configured seed, so the tracker behaves exactly as after gentrack_init()
  * except that an installed appearance callback stays installed. */
-GENTRACK_API gentrack_status gentrack_reset(gentrack_tracker *trk);
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_reset(gentrack_tracker *trk);
 
 /* The configuration the tracker was initialised with (NULL for NULL). */
 GENTRACK_API const gentrack_config *gentrack_get_config(const gentrack_tracker *trk);
@@ -377,7 +404,7 @@ GENTRACK_API const gentrack_config *gentrack_get_config(const gentrack_tracker *
  * guards (GENTRACK_GUARDS, on when assertions are), that no guard byte
  * between sub-objects was overwritten. GENTRACK_OK or GENTRACK_ERR_CORRUPT.
  */
-GENTRACK_API gentrack_status gentrack_check(const gentrack_tracker *trk);
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_check(const gentrack_tracker *trk);
 
 /* Diagnostics counters, cumulative since init or reset. */
 typedef struct gentrack_diagnostics {
@@ -386,7 +413,7 @@ typedef struct gentrack_diagnostics {
     uint32_t sub_objects;       /* sub-objects placed in the arena */
 } gentrack_diagnostics;
 
-GENTRACK_API gentrack_status gentrack_get_diagnostics(const gentrack_tracker *trk,
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_get_diagnostics(const gentrack_tracker *trk,
                                                       gentrack_diagnostics *out);
 
 
@@ -401,7 +428,8 @@ GENTRACK_API gentrack_status gentrack_get_diagnostics(const gentrack_tracker *tr
 typedef struct gentrack_detection {
     float x, y, w, h;
     float confidence;           /* in [0, 1]; values outside are clamped */
-    int32_t class_id;           /* carried to the track; not used for matching */
+    int32_t class_id;           /* carried to the track; a track matches only its own class unless
+                                   match_across_classes is set */
 } gentrack_detection;
 
 /*
@@ -437,12 +465,12 @@ typedef uint64_t (*gentrack_clock_fn)(void *user);
  * gentrack_step reads no clock and result.stage_ticks are 0. Constant time.
  * GENTRACK_ERR_NULL for trk == NULL, GENTRACK_ERR_CORRUPT for a tracker
  * that fails the magic check. */
-GENTRACK_API gentrack_status gentrack_set_clock(gentrack_tracker *trk, gentrack_clock_fn fn, void *user);
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_set_clock(gentrack_tracker *trk, gentrack_clock_fn fn, void *user);
 
 /* Installs (fn != NULL) or removes (fn == NULL) the appearance callback.
  * GENTRACK_ERR_BAD_ARGUMENT when fn != NULL but the tracker was configured
  * with descriptor_len == 0. */
-GENTRACK_API gentrack_status gentrack_set_appearance(gentrack_tracker *trk, gentrack_describe_fn fn,
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_set_appearance(gentrack_tracker *trk, gentrack_describe_fn fn,
                                                      void *user);
 
 typedef enum gentrack_track_kind {
@@ -511,6 +539,7 @@ typedef struct gentrack_counters {
                                        (see gentrack_frame): the step counted as one nominal frame */
     uint32_t camera_skipped;        /* tracks the camera motion could not map (their centre left the
                                        homography's valid side): left as they were */
+    uint32_t ids_exhausted;         /* birth candidates refused because no track id is left */
 } gentrack_counters;
 
 /* One association cluster of this frame: a group of nearby tracks (group
@@ -628,7 +657,7 @@ GENTRACK_API void gentrack_frame_init(gentrack_frame *f);
  * tracker. On error the tracker is unchanged and out is zeroed. Cost: linear
  * in the live tracks and detections at a fixed density (docs/performance.md).
  */
-GENTRACK_API gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame *f,
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame *f,
                                                  gentrack_result *out);
 
 /*
@@ -642,7 +671,7 @@ GENTRACK_API gentrack_status gentrack_step_frame(gentrack_tracker *trk, const ge
  * out is zeroed. The same as gentrack_step_frame with only dets, n_dets and
  * frame set.
  */
-GENTRACK_API gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets,
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack_detection *dets,
                                            uint32_t n_dets, uint32_t frame, gentrack_result *out);
 
 /*
@@ -655,7 +684,7 @@ GENTRACK_API gentrack_status gentrack_step(gentrack_tracker *trk, const gentrack
  * values count as 0. GENTRACK_ERR_BAD_ARGUMENT when descriptors is not NULL
  * but the tracker was configured with descriptor_len == 0.
  */
-GENTRACK_API gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gentrack_detection *dets,
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gentrack_detection *dets,
                                                             uint32_t n_dets, const float *descriptors,
                                                             uint32_t frame, gentrack_result *out);
 
