@@ -25,7 +25,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kRefHeight = 1.7;   // metres: the person height_slope refers to
 constexpr double kMinHeight = 1.5;   // person heights are clamped to this range
 constexpr double kMaxHeight = 1.95;
-constexpr double kFocal = 1000.0;    // pixels; arbitrary, only Z's scale depends on it
+constexpr double kMinDepth = 0.1;    // metres: nearer (or behind) a moving camera nothing is seen
+constexpr double kLingerSeconds = 4.0;   // a moving camera: a person out of view is kept this long
+constexpr double kPatienceMoving = 8.0;  // a moving camera: seconds for a new person to come into view
 
 // ---- random numbers -----------------------------------------------------------
 
@@ -82,7 +84,9 @@ private:
     uint64_t s_;
 };
 
-enum : uint64_t { kStreamLayout = 1, kStreamMotion = 2, kStreamLook = 3, kStreamDetect = 4, kStreamTexture = 5 };
+enum : uint64_t {
+    kStreamLayout = 1, kStreamMotion = 2, kStreamLook = 3, kStreamDetect = 4, kStreamTexture = 5, kStreamCamera = 6
+};
 
 double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 double wrap_angle(double a) { return std::remainder(a, 2.0 * kPi); }
@@ -112,6 +116,7 @@ struct Person {
     int age = 0;                       // frames since spawning
     bool seen = false;                 // box has intersected the image
     int miss_run = 0;                  // frames the detector still misses it
+    int out = 0;                       // a moving camera: frames out of view since last seen
     Look look{};
 };
 
@@ -248,6 +253,16 @@ void put_fixed(std::string &s, double v, int prec)
     s.append(buf, res.ptr);
 }
 
+// the shortest decimal form that reads back as the same double
+void put_double(std::string &s, double v)
+{
+    if (v == 0.0)
+        v = 0.0; // no "-0"
+    char buf[64];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);
+    s.append(buf, res.ptr);
+}
+
 std::string join(const std::vector<std::string> &v)
 {
     std::string s;
@@ -260,7 +275,7 @@ std::string join(const std::vector<std::string> &v)
 
 // ---- presets ----------------------------------------------------------------------
 
-std::vector<std::string> preset_names() { return {"street", "robot", "crowd"}; }
+std::vector<std::string> preset_names() { return {"street", "robot", "crowd", "robot-moving", "street-pan"}; }
 
 SimParams preset(const std::string &name)
 {
@@ -313,6 +328,34 @@ SimParams preset(const std::string &name)
         p.min_detect_height = 30.0;
         return p;
     }
+    if (name == "robot-moving") {
+        // the robot's people from a camera 2.8 m up a mast on a robot that
+        // drives at 1 m/s and sweeps its view: static ground moves about
+        // 11.5 pixels per frame on average, up to ~38
+        p = preset("robot");
+        p.name = name;
+        p.focal = 550.0;        // 60 degrees across 640 pixels
+        p.horizon = -60.0;      // looking down: the ground fills the image, 2.9-26 m away
+        p.height_slope = 0.6;   // camera 2.83 m up
+        p.far_row = 0.0;        // people leave at the top as they walk away
+        p.near_row = 700.0;
+        p.occluder_count = 0;   // occluders are image rectangles: none with a moving camera
+        p.cam_speed = 1.0;
+        p.pan_amplitude = 20.0; // +-20 degrees every 6 s: up to 20.9 deg/s
+        p.pan_period = 6.0;
+        p.shake = 0.25;
+        return p;
+    }
+    if (name == "street-pan") {
+        // the street from a camera on a pole that pans to and fro: static
+        // ground moves about 6.5 pixels per frame on average, up to ~22
+        p.name = name;
+        p.occluder_count = 0;
+        p.pan_amplitude = 20.0; // +-20 degrees every 10 s: up to 12.6 deg/s
+        p.pan_period = 10.0;
+        p.shake = 0.1;
+        return p;
+    }
     throw std::invalid_argument("unknown preset '" + name + "' (valid: " + join(preset_names()) + ")");
 }
 
@@ -323,6 +366,8 @@ void set_image_size(SimParams &p, int width, int height)
     p.far_row *= sy;
     p.near_row *= sy;
     p.min_detect_height *= sy;
+    if (camera_moves(p))
+        p.focal *= sy;
     for (Occluder &o : p.occluders) {
         o.x = (float)(o.x * sx);
         o.w = (float)(o.w * sx);
@@ -383,6 +428,171 @@ void validate(const SimParams &p)
     in("fp_high_fraction", p.fp_high_fraction, 0, 1);
     in("miss_run_rate", p.miss_run_rate, 0, 1);
     in("min_detect_height", p.min_detect_height, 0, 1e5);
+    in("focal", p.focal, 1, 1e6);
+    in("cam_speed", p.cam_speed, -50, 50);
+    in("pan_rate", p.pan_rate, -360, 360);
+    in("pan_amplitude", p.pan_amplitude, 0, 90);
+    in("pan_period", p.pan_period, 0.1, 1e6);
+    in("shake", p.shake, 0, 10);
+    if (camera_moves(p) && (p.occluder_count != 0 || !p.occluders.empty()))
+        bad("occluders: they are image rectangles, so a moving camera cannot have any (set occluder_count 0, "
+            "no fixed occluders)");
+}
+
+bool camera_moves(const SimParams &p)
+{
+    return p.cam_speed != 0.0 || p.pan_rate != 0.0 || p.pan_amplitude != 0.0 || p.shake != 0.0;
+}
+
+// ---- camera geometry -----------------------------------------------------------------
+
+namespace {
+
+Mat3 mul3(const Mat3 &a, const Mat3 &b)
+{
+    Mat3 c{};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            c[(size_t)(3 * i + j)] = a[(size_t)(3 * i)] * b[(size_t)j] + a[(size_t)(3 * i + 1)] * b[(size_t)(3 + j)] +
+                                     a[(size_t)(3 * i + 2)] * b[(size_t)(6 + j)];
+    return c;
+}
+
+// the adjugate: the inverse up to a scale (enough for homographies)
+Mat3 adj3(const Mat3 &m)
+{
+    return Mat3{m[4] * m[8] - m[5] * m[7], m[2] * m[7] - m[1] * m[8], m[1] * m[5] - m[2] * m[4],
+                m[5] * m[6] - m[3] * m[8], m[0] * m[8] - m[2] * m[6], m[2] * m[3] - m[0] * m[5],
+                m[3] * m[7] - m[4] * m[6], m[1] * m[6] - m[0] * m[7], m[0] * m[4] - m[1] * m[3]};
+}
+
+// the grid affine_fit and homography_displacement use: image points, and
+// whether each shows the ground
+void grid_points(const SimParams &p, std::vector<std::array<double, 2>> &pts, std::vector<char> &ground)
+{
+    constexpr int nx = 32, ny = 24;
+    pts.clear();
+    ground.clear();
+    for (int j = 0; j < ny; j++)
+        for (int i = 0; i < nx; i++) {
+            const double x = (i + 0.5) * p.width / nx, y = (j + 0.5) * p.height / ny;
+            pts.push_back({x, y});
+            ground.push_back(y > p.horizon + 1e-6 * std::max(1.0, std::fabs(p.horizon)) ? 1 : 0);
+        }
+}
+
+bool apply_h(const Mat3 &h, double x, double y, double &xo, double &yo)
+{
+    const double w = h[6] * x + h[7] * y + h[8];
+    if (!(w > 1e-12))
+        return false;
+    xo = (h[0] * x + h[1] * y + h[2]) / w;
+    yo = (h[3] * x + h[4] * y + h[5]) / w;
+    return std::isfinite(xo) && std::isfinite(yo);
+}
+
+} // namespace
+
+Mat3 ground_to_image(const SimParams &p, const CameraPose &c)
+{
+    const double F = p.focal, cxi = p.width / 2.0, hz = p.horizon, cam_h = kRefHeight / p.height_slope;
+    const double cs = std::cos(c.yaw), sn = std::sin(c.yaw);
+    // camera axes on the ground: right r = (cos, -sin), forward f = (sin, cos);
+    // depth w = f . (P - C), across = r . (P - C)
+    const double fc = sn * c.x + cs * c.z, rc = cs * c.x - sn * c.z;
+    return Mat3{F * cs + cxi * sn, -F * sn + cxi * cs, -(F * rc + cxi * fc),
+                hz * sn,           hz * cs,            F * cam_h - hz * fc,
+                sn,                cs,                 -fc};
+}
+
+Mat3 ground_homography(const SimParams &p, const CameraPose &from, const CameraPose &to)
+{
+    Mat3 h = mul3(ground_to_image(p, to), adj3(ground_to_image(p, from)));
+    // h33 is H's denominator at the image's top-left corner: 1 there, unless
+    // that corner maps to the horizon (then scale by the largest entry)
+    double big = 0.0;
+    for (double v : h)
+        big = std::fabs(v) > std::fabs(big) ? v : big;
+    const bool by_h33 = std::fabs(h[8]) > 1e-9 * std::fabs(big);
+    const double s = by_h33 ? h[8] : big;
+    for (double &v : h)
+        v /= s;
+    if (by_h33)
+        h[8] = 1.0;
+    return h;
+}
+
+Affine affine_fit(const SimParams &p, const Mat3 &h)
+{
+    std::vector<std::array<double, 2>> pts;
+    std::vector<char> ground;
+    grid_points(p, pts, ground);
+    for (int pass = 0; pass < 2; pass++) {
+        // normal equations of x' and y' on (x, y, 1), centred for conditioning
+        double n = 0, mx = 0, my = 0;
+        std::vector<std::array<double, 4>> use;
+        for (size_t i = 0; i < pts.size(); i++) {
+            double xo, yo;
+            if ((pass == 0 && !ground[i]) || !apply_h(h, pts[i][0], pts[i][1], xo, yo))
+                continue;
+            use.push_back({pts[i][0], pts[i][1], xo, yo});
+            n++;
+            mx += pts[i][0];
+            my += pts[i][1];
+        }
+        if (use.size() < 6)
+            continue;
+        mx /= n;
+        my /= n;
+        double sxx = 0, sxy = 0, syy = 0, sxu = 0, syu = 0, su = 0, sxv = 0, syv = 0, sv = 0;
+        for (const auto &q : use) {
+            const double x = q[0] - mx, y = q[1] - my;
+            sxx += x * x;
+            sxy += x * y;
+            syy += y * y;
+            sxu += x * q[2];
+            syu += y * q[2];
+            su += q[2];
+            sxv += x * q[3];
+            syv += y * q[3];
+            sv += q[3];
+        }
+        const double det = sxx * syy - sxy * sxy;
+        if (!(std::fabs(det) > 1e-12 * (sxx * syy + 1e-300)))
+            continue;
+        const double a11 = (sxu * syy - syu * sxy) / det, a12 = (syu * sxx - sxu * sxy) / det;
+        const double a21 = (sxv * syy - syv * sxy) / det, a22 = (syv * sxx - sxv * sxy) / det;
+        const double a13 = su / n - a11 * mx - a12 * my, a23 = sv / n - a21 * mx - a22 * my;
+        return Affine{a11, a12, a13, a21, a22, a23};
+    }
+    // no usable points: the Jacobian at the image centre
+    const double x = p.width / 2.0, y = p.height / 2.0, w = h[6] * x + h[7] * y + h[8];
+    if (!(std::fabs(w) > 1e-12))
+        return Affine{1, 0, 0, 0, 1, 0};
+    const double u = (h[0] * x + h[1] * y + h[2]) / w, v = (h[3] * x + h[4] * y + h[5]) / w;
+    const double a11 = (h[0] - u * h[6]) / w, a12 = (h[1] - u * h[7]) / w;
+    const double a21 = (h[3] - v * h[6]) / w, a22 = (h[4] - v * h[7]) / w;
+    return Affine{a11, a12, u - a11 * x - a12 * y, a21, a22, v - a21 * x - a22 * y};
+}
+
+void homography_displacement(const SimParams &p, const Mat3 &h, double &mean, double &max)
+{
+    std::vector<std::array<double, 2>> pts;
+    std::vector<char> ground;
+    grid_points(p, pts, ground);
+    double sum = 0;
+    int n = 0;
+    max = 0;
+    for (size_t i = 0; i < pts.size(); i++) {
+        double xo, yo;
+        if (!ground[i] || !apply_h(h, pts[i][0], pts[i][1], xo, yo))
+            continue;
+        const double d = std::hypot(xo - pts[i][0], yo - pts[i][1]);
+        sum += d;
+        max = std::max(max, d);
+        n++;
+    }
+    mean = n ? sum / n : 0.0;
 }
 
 // ---- the scene ----------------------------------------------------------------------
@@ -390,8 +600,12 @@ void validate(const SimParams &p)
 struct Scene::Impl {
     SimParams p;
     uint64_t seed;
-    Rng layout, motion, looks, detect;
+    Rng layout, motion, looks, detect, camr;
     double W, H, cx, cam_h, z_far, z_near, z_clamp_lo, z_clamp_hi;
+    bool moving = false;         // a moving camera (camera_moves())
+    CameraPose cam;              // the camera of frame max(frame, 1)
+    double cam_shake = 0.0;      // current yaw shake, radians
+    int linger = 0, patience_moving = 0; // frames (a moving camera)
     double side_lo, side_hi;     // foot rows for side entries and goals
     double init_lo, init_hi;     // foot rows for the initial population
     bool side_ok[kSides] = {false, false, false, false};
@@ -405,13 +619,27 @@ struct Scene::Impl {
 
     // render cache
     mutable cv::Mat bg;
+    struct Palette {                 // a moving camera's ground and backdrop
+        bool ready = false;
+        cv::Vec3b ground, wall;
+        double ph1 = 0, ph2 = 0, ph3 = 0;
+        uint64_t tiles = 0, spots = 0, panels = 0, noise = 0;
+    };
+    mutable Palette pal;
     mutable std::vector<cv::Mat> occ_patch;
     mutable std::vector<cv::Rect> occ_rect;
 
     Impl(const SimParams &params, uint64_t s)
         : p(params), seed(s), layout(s, kStreamLayout), motion(s, kStreamMotion), looks(s, kStreamLook),
-          detect(s, kStreamDetect)
+          detect(s, kStreamDetect), camr(s, kStreamCamera)
     {
+        moving = camera_moves(p);
+        if (moving) {
+            linger = (int)std::lround(kLingerSeconds * p.fps);
+            patience_moving = (int)std::lround(kPatienceMoving * p.fps);
+            cam_shake = p.shake * kPi / 180.0 * camr.normal();
+            cam.yaw = smooth_yaw(0.0) + cam_shake;
+        }
         W = p.width;
         H = p.height;
         cx = W / 2.0;
@@ -464,7 +692,7 @@ struct Scene::Impl {
 
         // expected dwell time: crossing the image width at the middle row
         const double mid = 0.5 * (init_lo + init_hi);
-        const double ppm = kFocal / z_of_row(mid);
+        const double ppm = p.focal / z_of_row(mid);
         const double dwell = std::max(1.0, std::max(2.0, W / ppm / p.speed_mean * 0.8) * p.fps);
         dep_ema = p.targets / dwell;
 
@@ -473,9 +701,62 @@ struct Scene::Impl {
             people += spawn(true);
     }
 
-    double z_of_row(double v) const { return kFocal * cam_h / (v - p.horizon); }
-    double row_of_z(double z) const { return p.horizon + kFocal * cam_h / z; }
-    double x_of(double u, double z) const { return (u - cx) * z / kFocal; }
+    double z_of_row(double v) const { return p.focal * cam_h / (v - p.horizon); }
+    double row_of_z(double z) const { return p.horizon + p.focal * cam_h / z; }
+    double x_of(double u, double z) const { return (u - cx) * z / p.focal; }
+
+    // ---- the moving camera ----
+
+    // yaw without the shake at time t, radians; the robot drives this way
+    double smooth_yaw(double t) const
+    {
+        const double rate = p.pan_rate * kPi / 180.0, amp = p.pan_amplitude * kPi / 180.0;
+        return rate * t + amp * std::sin(2.0 * kPi * t / p.pan_period);
+    }
+    // the pose of frame `frame + 1` from that of `frame` (frame >= 1)
+    void advance_camera()
+    {
+        const double dt = 1.0 / p.fps, t0 = (frame - 1) * dt;
+        if (p.cam_speed != 0.0) {
+            // Simpson's rule over the frame: exact to ~1e-12 m for these turn rates
+            constexpr int n = 8;
+            double sx = 0.0, sz = 0.0;
+            for (int k = 0; k <= n; k++) {
+                const double wgt = (k == 0 || k == n) ? 1.0 : ((k & 1) ? 4.0 : 2.0);
+                const double a = smooth_yaw(t0 + dt * k / n);
+                sx += wgt * std::sin(a);
+                sz += wgt * std::cos(a);
+            }
+            cam.x += p.cam_speed * dt * sx / (3.0 * n);
+            cam.z += p.cam_speed * dt * sz / (3.0 * n);
+        }
+        const double a = std::exp(-dt / 0.3);
+        cam_shake = a * cam_shake + p.shake * kPi / 180.0 * std::sqrt(1.0 - a * a) * camr.normal();
+        cam.yaw = smooth_yaw(t0 + dt) + cam_shake;
+    }
+    // camera coordinates (across, depth) of a world ground point, and back
+    void to_cam(double X, double Z, double &xc, double &zc) const
+    {
+        if (!moving) {
+            xc = X;
+            zc = Z;
+            return;
+        }
+        const double cs = std::cos(cam.yaw), sn = std::sin(cam.yaw), dx = X - cam.x, dz = Z - cam.z;
+        xc = cs * dx - sn * dz;
+        zc = sn * dx + cs * dz;
+    }
+    void to_world(double xc, double zc, double &X, double &Z) const
+    {
+        if (!moving) {
+            X = xc;
+            Z = zc;
+            return;
+        }
+        const double cs = std::cos(cam.yaw), sn = std::sin(cam.yaw);
+        X = cam.x + cs * xc + sn * zc;
+        Z = cam.z - sn * xc + cs * zc;
+    }
     double ref_h(double v) const { return p.height_slope * (v - p.horizon); }
     // a foot row in [lo, hi], log-uniform in the distance below the horizon:
     // between uniform on the ground (mostly far) and uniform in the image
@@ -487,10 +768,16 @@ struct Scene::Impl {
 
     Box box_of(const Person &m) const
     {
-        const double v = row_of_z(m.Z);
-        const double h = kFocal * m.height_m / m.Z;
+        double X = m.X, Z = m.Z;
+        if (moving) {
+            to_cam(m.X, m.Z, X, Z);
+            if (!(Z > kMinDepth))
+                return Box{-1e9, -1e9, 1.0, 1.0}; // behind the camera: never in the image
+        }
+        const double v = row_of_z(Z);
+        const double h = p.focal * m.height_m / Z;
         const double w = m.aspect * h;
-        const double u = cx + kFocal * m.X / m.Z;
+        const double u = cx + p.focal * X / Z;
         return Box{u - w / 2.0, v - h, w, h};
     }
 
@@ -539,11 +826,15 @@ struct Scene::Impl {
             occ.push_back(o);
     }
 
-    int pick_side(int exclude)
+    // entry: a camera driving forward leaves people entering behind it
+    // behind, so they never enter at the bottom
+    int pick_side(int exclude, bool entry = false)
     {
         double w[kSides], total = 0.0;
         for (int s = 0; s < kSides; s++) {
             w[s] = side_ok[s] ? side_w[s] : 0.0;
+            if (entry && s == kBottom && moving && p.cam_speed > 0.0)
+                w[s] = 0.0;
             total += w[s];
         }
         if (exclude >= 0 && total > w[exclude] && motion.chance(0.9)) {
@@ -570,8 +861,8 @@ struct Scene::Impl {
         if (side == kLeft || side == kRight) {
             const double v = sample_row(side_lo, side_hi);
             Z = z_of_row(v);
-            const double h = kFocal * kMaxHeight / Z;
-            const double ppm = kFocal / Z;
+            const double h = p.focal * kMaxHeight / Z;
+            const double ppm = p.focal / Z;
             const double out = 0.3 * h + extra_px_per_h * h + extra_m * ppm + 4.0;
             const double u = side == kLeft ? -out : W + out;
             X = x_of(u, Z);
@@ -580,6 +871,7 @@ struct Scene::Impl {
             Z = clampd(Z, z_clamp_lo, z_clamp_hi);
             X = x_of(motion.uniform(0.03 * W, 0.97 * W), Z);
         }
+        to_world(X, Z, X, Z); // placed in the current view
     }
 
     // Spawns one group; inside: anywhere in the image (the initial people),
@@ -599,8 +891,9 @@ struct Scene::Impl {
             const double v = sample_row(init_lo, init_hi);
             g.Z = z_of_row(v);
             g.X = x_of(motion.uniform(0.03 * W, 0.97 * W), g.Z);
+            to_world(g.X, g.Z, g.X, g.Z);
         } else {
-            entry = pick_side(-1);
+            entry = pick_side(-1, true);
             border_point(entry, 0.0, spread, g.X, g.Z);
         }
         const int exit = pick_side(entry);
@@ -647,7 +940,9 @@ struct Scene::Impl {
             }
             const double f = m.off_f + m.wob_f, l = m.off_l + m.wob_l;
             m.X = g.X + f * ch - l * sh;
-            m.Z = std::max(g.Z + f * sh + l * ch, 0.5 * z_near);
+            m.Z = g.Z + f * sh + l * ch;
+            if (!moving) // a moving camera may pass people: they can end up anywhere
+                m.Z = std::max(m.Z, 0.5 * z_near);
             if (move) {
                 m.speed = g.speed;
                 m.phase += g.speed * dt / 1.4;
@@ -709,15 +1004,21 @@ struct Scene::Impl {
         for (size_t i = 0; i < n; i++) {
             Group &g = groups[i];
             g.X += (g.speed * std::cos(g.heading) + px[i]) * dt;
-            g.Z = clampd(g.Z + (g.speed * std::sin(g.heading) + pz[i]) * dt, z_clamp_lo, z_clamp_hi);
+            // a still camera keeps people within the walking band; a moving
+            // one's band moves, and the image bounds the people instead
+            g.Z += (g.speed * std::sin(g.heading) + pz[i]) * dt;
+            if (!moving)
+                g.Z = clampd(g.Z, z_clamp_lo, z_clamp_hi);
             if (std::hypot(g.gX - g.X, g.gZ - g.Z) < 0.5) {
                 // at the goal but not out yet: keep going the same way
                 g.gX += 3.0 * std::cos(g.heading);
-                g.gZ = clampd(g.gZ + 3.0 * std::sin(g.heading), z_clamp_lo, z_clamp_hi);
+                g.gZ += 3.0 * std::sin(g.heading);
+                if (!moving)
+                    g.gZ = clampd(g.gZ, z_clamp_lo, z_clamp_hi);
             }
             place_members(g, true);
         }
-        // leave when the box has left the image
+        // leave when the box has left the image (a moving camera: a while after)
         int departed = 0;
         const int patience = (int)(20.0 * p.fps);
         for (Group &g : groups) {
@@ -728,6 +1029,33 @@ struct Scene::Impl {
                 }
                 return m.seen || m.age > patience;
             };
+            if (moving) {
+                // departures count when people leave the view (and come back);
+                // out of view, people are forgotten after a while or behind the camera
+                auto forget = [&](Person &m) {
+                    if (in_image(box_of(m))) {
+                        if (m.seen && m.out > 0)
+                            departed--;
+                        m.seen = true;
+                        m.out = 0;
+                        return false;
+                    }
+                    double xc, zc;
+                    to_cam(m.X, m.Z, xc, zc);
+                    if (m.seen) {
+                        if (m.out++ == 0)
+                            departed++;
+                        return m.out > linger || zc < 0.0;
+                    }
+                    if (m.age > patience_moving || zc < 0.0) {
+                        departed++;
+                        return true;
+                    }
+                    return false;
+                };
+                g.members.erase(std::remove_if(g.members.begin(), g.members.end(), forget), g.members.end());
+                continue;
+            }
             const size_t before = g.members.size();
             g.members.erase(std::remove_if(g.members.begin(), g.members.end(), gone), g.members.end());
             departed += (int)(before - g.members.size());
@@ -739,7 +1067,7 @@ struct Scene::Impl {
 
     void arrivals()
     {
-        const int alive = count_alive();
+        const int alive = count_active();
         // feed-forward: replace the smoothed departures; feedback: close the gap
         // to the target within ~1.5 s (a surplus holds arrivals back)
         const double cap = 1.15 * p.targets + 2.0; // far above the target: let people leave first
@@ -755,6 +1083,18 @@ struct Scene::Impl {
         int n = 0;
         for (const Group &g : groups)
             n += (int)g.members.size();
+        return n;
+    }
+
+    // people in view or entering (not those out of a moving camera's view)
+    int count_active() const
+    {
+        if (!moving)
+            return count_alive();
+        int n = 0;
+        for (const Group &g : groups)
+            for (const Person &m : g.members)
+                n += (m.seen && m.out > 0) ? 0 : 1;
         return n;
     }
 
@@ -910,8 +1250,8 @@ struct Scene::Impl {
             const double vc = v + 0.5;
             if (vc > p.horizon + 0.5) {
                 const double Z = z_of_row(vc);
-                const double mpp = Z / kFocal;                       // metres per pixel across
-                const double mppz = Z * Z / (kFocal * cam_h);        // metres per pixel in depth
+                const double mpp = Z / p.focal;                      // metres per pixel across
+                const double mppz = Z * Z / (p.focal * cam_h);       // metres per pixel in depth
                 const double fade = clampd(1.5 - 4.0 * std::max(mpp, mppz) / tile, 0.0, 1.0);
                 const double jx = 0.03 + 0.6 * mpp / tile, jz = 0.03 + 0.6 * mppz / tile;
                 const double tz = Z / tile;
@@ -1006,6 +1346,149 @@ struct Scene::Impl {
         }
     }
 
+    // ---- rendering with a moving camera: the ground per frame, from world
+    // coordinates, so that its texture moves with it ----
+
+    void build_palette() const
+    {
+        Rng tex(seed, kStreamTexture);
+        pal.ground = hsv_to_bgr(tex.uniform(20, 50), tex.uniform(0.05, 0.25), tex.uniform(0.5, 0.7));
+        pal.wall = hsv_to_bgr(tex.uniform(0, 360), tex.uniform(0.05, 0.3), tex.uniform(0.55, 0.8));
+        pal.ph1 = tex.uniform(0, 2 * kPi);
+        pal.ph2 = tex.uniform(0, 2 * kPi);
+        pal.ph3 = tex.uniform(0, 2 * kPi);
+        pal.tiles = tex.next();
+        pal.spots = tex.next();
+        pal.panels = tex.next();
+        pal.noise = tex.next();
+        pal.ready = true;
+    }
+
+    // the share of a pixel of footprint m (metres, or radians) covered by a
+    // line of half-width hw at distance d from the pixel's centre (a box filter)
+    static double line_cover(double d, double hw, double m)
+    {
+        const double lo = std::max(d - m / 2.0, -hw), hi = std::min(d + m / 2.0, hw);
+        return hi > lo ? std::min(1.0, (hi - lo) / m) : 0.0;
+    }
+
+    // One row of the ground: world points X = X0 + dX k, Z = Z0 + dZ k for
+    // the pixels k = 0 .. n-1 with a footprint of m metres, their tones into
+    // tone[]: 0.6 m paving tiles of random tone with dark joints, scattered
+    // dark and light marks (every other 1.1 m cell), low-frequency shading.
+    void ground_row(double X0, double Z0, double dX, double dZ, double m, int n, double *tone) const
+    {
+        constexpr double tile = 0.6, joint = 0.02, cell = 1.1;
+        const double fade = clampd(1.5 - 4.0 * m / tile, 0.0, 1.0);
+        // shading: sines of arguments linear in k, by the angle-addition recurrence
+        struct Osc {
+            double s, c, sd, cd;
+            Osc(double a0, double da) : s(std::sin(a0)), c(std::cos(a0)), sd(std::sin(da)), cd(std::cos(da)) {}
+            double next()
+            {
+                const double v = s;
+                const double s2 = s * cd + c * sd;
+                c = c * cd - s * sd;
+                s = s2;
+                return v;
+            }
+        };
+        Osc o1(0.35 * X0 + pal.ph1, 0.35 * dX), o2(0.27 * Z0 + pal.ph2, 0.27 * dZ),
+            o3(0.9 * X0 - 0.6 * Z0 + pal.ph3, 0.9 * dX - 0.6 * dZ);
+        double last_ix = NAN, last_iz = NAN, last_jx = NAN, last_jz = NAN, tile_tone = 0;
+        uint64_t sh = 0;
+        double r = 0, sx = 0, sz = 0, amp = 0;
+        bool spot = false;
+        for (int k = 0; k < n; k++) {
+            const double X = X0 + dX * k, Z = Z0 + dZ * k;
+            const double tx = X / tile, tz = Z / tile;
+            const double ix = std::floor(tx), iz = std::floor(tz), fx = tx - ix, fz = tz - iz;
+            if (ix != last_ix || iz != last_iz) {
+                const uint64_t th = splitmix_mix(pal.tiles ^ ((uint64_t)(int64_t)ix * 0x9E3779B97F4A7C15ull) ^
+                                                 ((uint64_t)(int64_t)iz * 0xC2B2AE3D27D4EB4Full));
+                tile_tone = ((double)(th & 0xff) / 255.0 - 0.5) * 28.0 * fade;
+                last_ix = ix;
+                last_iz = iz;
+            }
+            double t = tile_tone;
+            const double cxl = line_cover(std::min(fx, 1.0 - fx) * tile, joint, m);
+            const double czl = line_cover(std::min(fz, 1.0 - fz) * tile, joint, m);
+            t -= 45.0 * (1.0 - (1.0 - cxl) * (1.0 - czl));
+            const double jx = std::floor(X / cell), jz = std::floor(Z / cell);
+            if (jx != last_jx || jz != last_jz) {
+                sh = splitmix_mix(pal.spots ^ ((uint64_t)(int64_t)jx * 0xD6E8FEB86659FD93ull) ^
+                                  ((uint64_t)(int64_t)jz * 0xA0761D6478BD642Full));
+                spot = (sh & 0xff) < 128;
+                r = 0.05 + 0.13 * (double)((sh >> 8) & 0xff) / 255.0;
+                sx = jx * cell + r + (cell - 2 * r) * (double)((sh >> 16) & 0xffff) / 65535.0;
+                sz = jz * cell + r + (cell - 2 * r) * (double)((sh >> 32) & 0xffff) / 65535.0;
+                amp = (40.0 + 40.0 * (double)((sh >> 48) & 0xff) / 255.0) * (((sh >> 56) & 1) ? 1.0 : -1.0);
+                if (m > 2.0 * r)
+                    amp *= (2.0 * r / m) * (2.0 * r / m);
+                last_jx = jx;
+                last_jz = jz;
+            }
+            if (spot) {
+                const double ex = X - sx, ez = Z - sz, reach = r + 0.5 * m;
+                const double d2 = ex * ex + ez * ez;
+                if (d2 < reach * reach)
+                    t += amp * clampd((r - std::sqrt(d2)) / m + 0.5, 0.0, 1.0);
+            }
+            t += 14.0 * o1.next() * o2.next() + 8.0 * o3.next();
+            tone[k] = t;
+        }
+    }
+
+    // above the horizon: a backdrop at infinity (2 degree panels, 1.5 degree
+    // bands), which moves with the camera's rotation only
+    double backdrop_tone(double u, double v) const
+    {
+        const double alpha = std::atan2(u - cx, p.focal);
+        const double az = cam.yaw + alpha;
+        const double el = std::atan((p.horizon - v) * std::cos(alpha) / p.focal);
+        const double m = std::cos(alpha) / p.focal; // radians per pixel, about
+        const double pw = 2.0 * kPi / 180.0, bh = 1.5 * kPi / 180.0;
+        const double ia = std::floor(az / pw), fa = az / pw - ia, fe = el / bh - std::floor(el / bh);
+        const uint64_t hsh = splitmix_mix(pal.panels ^ ((uint64_t)(int64_t)ia * 0x9E3779B97F4A7C15ull));
+        double tone = ((double)(hsh & 0xff) / 255.0 - 0.5) * 30.0;
+        tone -= 40.0 * line_cover(std::min(fa, 1.0 - fa) * pw, 0.08 * kPi / 180.0, m);
+        tone -= 25.0 * line_cover(std::min(fe, 1.0 - fe) * bh, 0.06 * kPi / 180.0, m);
+        return tone;
+    }
+
+    void render_moving_ground(cv::Mat &img) const
+    {
+        if (!pal.ready)
+            build_palette();
+        img.create((int)H, (int)W, CV_8UC3);
+        const double cs = std::cos(cam.yaw), sn = std::sin(cam.yaw);
+        const uint64_t fseed = splitmix_mix(pal.noise ^ ((uint64_t)frame * 0x9E3779B97F4A7C15ull));
+        std::vector<double> tone((size_t)img.cols);
+        for (int v = 0; v < img.rows; v++) {
+            cv::Vec3b *row = img.ptr<cv::Vec3b>(v);
+            const double vc = v + 0.5;
+            if (vc > p.horizon + 0.5) {
+                // pixel u + 0.5 sees camera point (xc, zc): xc = (u + 0.5 - cx) mpp
+                const double zc = z_of_row(vc), mpp = zc / p.focal;
+                const double m = std::max(mpp, zc * zc / (p.focal * cam_h));
+                const double xc0 = (0.5 - cx) * mpp;
+                ground_row(cam.x + cs * xc0 + sn * zc, cam.z - sn * xc0 + cs * zc, cs * mpp, -sn * mpp, m,
+                           img.cols, tone.data());
+            } else {
+                for (int u = 0; u < img.cols; u++)
+                    tone[(size_t)u] = backdrop_tone(u + 0.5, vc);
+            }
+            const cv::Vec3b base = vc > p.horizon + 0.5 ? pal.ground : pal.wall;
+            for (int u = 0; u < img.cols; u++) {
+                // sensor noise: new every frame, so it has no corners that stay
+                const uint64_t nh = splitmix_mix(fseed + (uint64_t)v * (uint64_t)img.cols + (uint64_t)u);
+                const double t = tone[(size_t)u] + ((double)(nh & 0xff) / 255.0 - 0.5) * 10.0;
+                for (int c = 0; c < 3; c++)
+                    row[u][c] = (uchar)clampd(std::floor(base[c] + t + 0.5), 0, 255);
+            }
+        }
+    }
+
     static cv::Point pt(double x, double y) { return cv::Point((int)std::lround(x * 8.0), (int)std::lround(y * 8.0)); }
 
     static void draw_person(cv::Mat &img, const Person &m, const Box &b)
@@ -1069,9 +1552,13 @@ struct Scene::Impl {
 
     void render(cv::Mat &img) const
     {
-        if (bg.empty())
-            build_cache();
-        bg.copyTo(img);
+        if (moving) {
+            render_moving_ground(img);
+        } else {
+            if (bg.empty())
+                build_cache();
+            bg.copyTo(img);
+        }
         struct Item {
             const Person *m;
             Box b;
@@ -1107,8 +1594,11 @@ Scene &Scene::operator=(Scene &&) noexcept = default;
 Scene::Frame Scene::step()
 {
     Impl &s = *impl_;
-    if (s.frame > 0)
+    if (s.frame > 0) {
+        if (s.moving)
+            s.advance_camera();
         s.advance();
+    }
     s.arrivals();
     s.frame++;
     return s.make_frame();
@@ -1116,6 +1606,29 @@ Scene::Frame Scene::step()
 
 void Scene::render(cv::Mat &img) const { impl_->render(img); }
 int Scene::frame_index() const { return impl_->frame; }
+CameraPose Scene::camera() const { return impl_->cam; }
+
+bool Scene::project(double X, double Z, double &u, double &v) const
+{
+    const Impl &s = *impl_;
+    double xc, zc;
+    s.to_cam(X, Z, xc, zc);
+    if (!(zc > 0.0))
+        return false;
+    u = s.cx + s.p.focal * xc / zc;
+    v = s.row_of_z(zc);
+    return true;
+}
+
+bool Scene::ground_point(double u, double v, double &X, double &Z) const
+{
+    const Impl &s = *impl_;
+    if (!(v > s.p.horizon))
+        return false;
+    const double zc = s.z_of_row(v);
+    s.to_world(s.x_of(u, zc), zc, X, Z);
+    return true;
+}
 int Scene::people_alive() const { return impl_->count_alive(); }
 const SimParams &Scene::params() const { return impl_->p; }
 const std::vector<Occluder> &Scene::occluders() const { return impl_->occ; }
@@ -1211,17 +1724,50 @@ SequenceSummary write_sequence(const std::string &dir, const SimParams &params, 
 
     OutFile gt(root / "gt" / "gt.txt");
     OutFile det(root / "det" / "det.txt");
+    OutFile cmc(root / "cmc.txt");
+    OutFile cmc_affine(root / "cmc_affine.txt");
     Scene scene(params, seed);
+    const bool moving = camera_moves(params);
+    CameraPose prev = scene.camera();
+    double motion_sum = 0.0;
     SequenceSummary sum;
     std::set<int> ids;
     cv::Mat img;
     const std::vector<int> jpeg = {cv::IMWRITE_JPEG_QUALITY, 90};
     const int every = std::max(1, params.frames / 100);
-    std::string g, d;
+    std::string g, d, c, a;
     for (int f = 1; f <= params.frames; f++) {
         const Scene::Frame fr = scene.step();
         g.clear();
         d.clear();
+        c.clear();
+        a.clear();
+        {
+            // the camera motion from the previous frame (frame 1, a still camera: identity)
+            Mat3 h{1, 0, 0, 0, 1, 0, 0, 0, 1};
+            Affine af{1, 0, 0, 0, 1, 0};
+            if (moving && f > 1) {
+                h = ground_homography(params, prev, scene.camera());
+                af = affine_fit(params, h);
+                double mean = 0, most = 0;
+                homography_displacement(params, h, mean, most);
+                motion_sum += mean;
+                sum.camera_px_max = std::max(sum.camera_px_max, most);
+            }
+            prev = scene.camera();
+            put_int(c, f);
+            for (double v : h) {
+                c += ',';
+                put_double(c, v);
+            }
+            c += '\n';
+            put_int(a, f);
+            for (double v : af) {
+                a += ',';
+                put_double(a, v);
+            }
+            a += '\n';
+        }
         for (const Truth &t : fr.truth) {
             put_int(g, f);
             g += ',';
@@ -1255,6 +1801,8 @@ SequenceSummary write_sequence(const std::string &dir, const SimParams &params, 
         }
         gt.write(g);
         det.write(d);
+        cmc.write(c);
+        cmc_affine.write(a);
         sum.gt_rows += fr.truth.size();
         sum.detections += fr.dets.size();
         sum.max_at_once = std::max(sum.max_at_once, (int)fr.truth.size());
@@ -1280,7 +1828,11 @@ SequenceSummary write_sequence(const std::string &dir, const SimParams &params, 
     }
     gt.close();
     det.close();
+    cmc.close();
+    cmc_affine.close();
     sum.frames = params.frames;
+    if (params.frames > 1)
+        sum.camera_px = motion_sum / (params.frames - 1);
     sum.people = (int)ids.size();
     return sum;
 }

@@ -36,9 +36,30 @@
 //    lower when occluded, false positives (Poisson per frame; mostly
 //    confidence 0.01-0.4, some higher; some are part-boxes next to a real
 //    person). Detections are not clipped to the image.
+//  * Moving camera (the robot-moving and street-pan presets): the camera
+//    stays level at its height (verticals stay vertical, the horizon row
+//    stays put) and turns about the vertical axis, yaw(t) = pan_rate t +
+//    pan_amplitude sin(2 pi t / pan_period) plus a small random shake; it
+//    drives at cam_speed along its smoothed view direction. Frame f is at
+//    t = (f - 1) / fps. The people live on the ground in world coordinates
+//    (the camera of frame 1 at the origin, looking along +Z): entries, exits
+//    and the initial people are placed relative to the view of the frame,
+//    and the boxes are the projections into the moving camera, exactly. A
+//    person out of view stays in the world for 4 s (panning back shows them
+//    again, same id) and is then forgotten. Occluders are image rectangles,
+//    so a moving camera has none (validate() refuses them). The ground of a
+//    moving camera is rendered per frame from world coordinates (paving
+//    tiles, joints and scattered marks: corners that move with the ground)
+//    plus per-frame sensor noise; rows above the horizon show a backdrop at
+//    infinity, which follows the rotation only.
+//  * Camera motion files: frame f's ground homography H maps a static ground
+//    point's image position in frame f - 1 to its position in frame f
+//    (exact; ground_homography()); affine_fit() is its least-squares 2x3
+//    approximation over the image. write_sequence() writes both per frame.
 #ifndef GENTRACK_TOOLS_SCENE_SIM_HPP
 #define GENTRACK_TOOLS_SCENE_SIM_HPP
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
@@ -95,21 +116,75 @@ struct SimParams {
     double fp_high_fraction = 0.15; // share of false positives with confidence 0.4-0.75
     double miss_run_rate = 0.01;  // per person and frame: start of a 2-8 frame run of misses
     double min_detect_height = 24.0; // boxes lower than this (pixels) are detected less often
+
+    // camera: focal length and motion (all motion 0: a still camera, the
+    // camera of every preset but robot-moving and street-pan)
+    double focal = 1000.0;        // focal length, pixels (the depth of a row is focal * cam height / (row - horizon))
+    double cam_speed = 0.0;       // m/s forward, along the (smoothed) view direction
+    double pan_rate = 0.0;        // steady turn, degrees per second (positive: to the right)
+    double pan_amplitude = 0.0;   // yaw oscillation amplitude, degrees
+    double pan_period = 10.0;     // seconds per yaw oscillation
+    double shake = 0.0;           // random yaw shake, degrees (standard deviation; ~0.3 s correlation)
 };
 
-// Names accepted by preset(), the default first ("street", "robot", "crowd").
+// Does the camera move (cam_speed, pan_rate, pan_amplitude or shake not 0)?
+bool camera_moves(const SimParams &p);
+
+// Where the camera is in one frame: on the ground at (x, z), metres, in the
+// world of frame 1's camera (x right, z forward), turned by yaw radians
+// (positive: to the right, towards +x).
+struct CameraPose {
+    double x = 0.0, z = 0.0, yaw = 0.0;
+};
+
+// Row-major 3x3 matrices and 2x3 affines in image pixels (the coordinates of
+// gt.txt: x right, y down, (0, 0) the top-left corner of the image).
+using Mat3 = std::array<double, 9>;
+using Affine = std::array<double, 6>;
+
+// The projection of the ground of camera pose c: (u w, v w, w) = G (X, Z, 1)
+// for a ground point (X, Z), metres; w is the point's depth (> 0 in front).
+Mat3 ground_to_image(const SimParams &p, const CameraPose &c);
+
+// The image motion of the ground from pose `from` to pose `to`: a static
+// ground point at image (x, y) under `from` is at (x', y') under `to` with
+// (x' w, y' w, w) = H (x, y, 1). Exact; scaled so that h33 = 1 (unless the
+// image's top-left corner maps to the horizon: then the largest entry is 1).
+Mat3 ground_homography(const SimParams &p, const CameraPose &from, const CameraPose &to);
+
+// The least-squares affine x' = a11 x + a12 y + a13, y' = a21 x + a22 y + a23
+// of H over a 32 x 24 grid of the image: the points that show the ground
+// (below the horizon) and stay in front of the camera (all of them when
+// fewer than 6 do).
+Affine affine_fit(const SimParams &p, const Mat3 &h);
+
+// Mean and largest displacement, pixels, that H gives the same grid points.
+void homography_displacement(const SimParams &p, const Mat3 &h, double &mean, double &max);
+
+// Names accepted by preset(), the default first ("street", "robot", "crowd",
+// "robot-moving", "street-pan").
 std::vector<std::string> preset_names();
 
 // robot: 640x480, 15 fps, 300 frames, ~8 people close to a low camera,
 //        2 occluders;
 // street: 1920x1080, 30 fps, 600 frames, ~40 people, 4 occluders (default);
-// crowd: 1920x1080, 25 fps, 500 frames, ~240 people, 6 occluders.
+// crowd: 1920x1080, 25 fps, 500 frames, ~240 people, 6 occluders;
+// robot-moving: 640x480, 15 fps, 300 frames, ~8 people, a camera 2.8 m up
+//        on a robot driving at 1 m/s and sweeping its view +-20 degrees
+//        (6 s period, up to 20.9 deg/s) with 0.25 degree shake; the ground
+//        fills the image (60 degree wide lens); static ground moves 11.5
+//        px/frame on average;
+// street-pan: the street scene (no occluders) from a camera on a pole
+//        panning +-20 degrees (10 s period, up to 12.6 deg/s), 0.1 degree
+//        shake; static ground moves 6.5 px/frame on average.
 // Throws std::invalid_argument naming the valid presets for any other name.
 SimParams preset(const std::string &name);
 
 // Changes the image size. The camera rows and the fixed occluders scale with
 // the height (so people keep their size relative to the image height); a
-// wider image shows more ground. Does not validate.
+// wider image shows more ground. A moving camera's focal length scales with
+// the height too, so that its view and its image motion stay the same (a
+// still camera's stays, as it always has). Does not validate.
 void set_image_size(SimParams &p, int width, int height);
 
 // Throws std::invalid_argument with a message naming the bad field.
@@ -150,6 +225,15 @@ public:
     // background on first use).
     void render(cv::Mat &img) const;
 
+    // The camera of the current frame (before the first step(): frame 1's).
+    CameraPose camera() const;
+    // A ground point (X, Z), metres, in the current frame's image: false
+    // (u, v untouched) when it is not in front of the camera.
+    bool project(double X, double Z, double &u, double &v) const;
+    // The ground point seen at image (u, v) in the current frame: false when
+    // the row is not below the horizon.
+    bool ground_point(double u, double v, double &X, double &Z) const;
+
     int frame_index() const;                    // frame of the last step(), 0 before
     int people_alive() const;                   // people in the world, seen or still entering
     const SimParams &params() const;
@@ -166,13 +250,19 @@ struct SequenceSummary {
     int max_at_once = 0;          // most gt rows in one frame
     std::size_t gt_rows = 0;
     std::size_t detections = 0;
+    double camera_px = 0.0;       // mean image motion of the ground per frame, pixels (0: still camera)
+    double camera_px_max = 0.0;   // largest, over the frames and the image
 };
 
 // Writes a MOTChallenge sequence folder: dir/seqinfo.ini (name = the folder
 // name), dir/gt/gt.txt (frame,id,x,y,w,h,1,1,visibility), dir/det/det.txt
-// (frame,-1,x,y,w,h,conf,-1,-1,-1) and, with images, dir/img1/000001.jpg...
-// (JPEG quality 90). Creates the folders; overwrites those files and leaves
-// anything else in place. Writes progress lines ("\r...") to *progress when
+// (frame,-1,x,y,w,h,conf,-1,-1,-1), the camera motion, one line per frame
+// (frame 1: identity; a still camera: identity throughout), as
+// dir/cmc.txt (frame,h11,h12,h13,h21,h22,h23,h31,h32,h33: ground_homography
+// from the previous frame) and dir/cmc_affine.txt (frame,a11,a12,a13,a21,a22,a23:
+// its affine_fit), numbers in the shortest form that reads back exactly, and,
+// with images, dir/img1/000001.jpg... (JPEG quality 90). Creates the
+// folders; overwrites those files and leaves anything else in place. Writes progress lines ("\r...") to *progress when
 // it is not null. Throws std::invalid_argument for bad parameters and
 // std::runtime_error (naming the file) for I/O failures.
 SequenceSummary write_sequence(const std::string &dir, const SimParams &params, uint64_t seed,

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <stdexcept>
@@ -26,6 +27,10 @@ const char *const kUsage =
     "  DIR/seqinfo.ini      [Sequence] name, imDir, frameRate, seqLength, imWidth, imHeight, imExt\n"
     "  DIR/gt/gt.txt        frame,id,x,y,w,h,1,1,visibility\n"
     "  DIR/det/det.txt      frame,-1,x,y,w,h,confidence,-1,-1,-1\n"
+    "  DIR/cmc.txt          frame,h11,h12,h13,h21,h22,h23,h31,h32,h33: the camera motion, the homography\n"
+    "                       taking the previous frame's pixels of the ground to this frame's\n"
+    "  DIR/cmc_affine.txt   frame,a11,a12,a13,a21,a22,a23: its least-squares affine over the image\n"
+    "                       (both: one line per frame; identity for frame 1 and for a still camera)\n"
     "  DIR/img1/000001.jpg  ... with --images\n"
     "The same options and seed always give the same files.\n"
     "\n"
@@ -34,6 +39,10 @@ const char *const kUsage =
     "  --preset NAME    street (default): 1920x1080, 30 fps, 600 frames, ~40 people\n"
     "                   robot: 640x480, 15 fps, 300 frames, ~8 people near a low camera\n"
     "                   crowd: 1920x1080, 25 fps, 500 frames, ~240 people\n"
+    "                   robot-moving: robot's people from a camera on a robot driving at 1 m/s\n"
+    "                     and sweeping +-20 degrees (static ground moves ~11.5 px/frame)\n"
+    "                   street-pan: street's people from a camera panning +-20 degrees\n"
+    "                     (static ground moves ~6.5 px/frame)\n"
     "  --frames N       sequence length (overrides the preset's)\n"
     "  --targets N      people in the scene on average (overrides the preset's; 0 is allowed)\n"
     "  --seed N         random seed, decimal or 0x hex (default 1)\n"
@@ -179,7 +188,11 @@ int main(int argc, char **argv)
         std::cout << "gentrack-sim: wrote " << s.frames << " frames of preset '" << p.name << "' (" << p.width
                   << "x" << p.height << ", " << p.fps << " fps, seed " << seed << "): " << s.people
                   << " people (at most " << s.max_at_once << " at once), " << s.gt_rows << " gt boxes, "
-                  << s.detections << " detections" << (images ? ", images" : "") << " -> " << out << "\n";
+                  << s.detections << " detections" << (images ? ", images" : "");
+        if (gtk::camera_moves(p))
+            std::cout << ", camera moving the ground " << std::fixed << std::setprecision(1) << s.camera_px
+                      << " px/frame on average (at most " << s.camera_px_max << ")";
+        std::cout << " -> " << out << "\n";
     } catch (const std::exception &e) {
         std::cerr << "gentrack-sim: " << e.what() << "\n";
         return 1;
