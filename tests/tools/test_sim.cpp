@@ -1,7 +1,7 @@
 // Tests of the scene simulator (tools/scene_sim.hpp): determinism, people
 // counts of the presets, ground-truth validity, the detector model,
-// occluders, entries and exits, the motion model, the files it writes and
-// the rendered images.
+// occluders, entries and exits, the motion model, the files it writes, the
+// rendered images, and the moving camera with its motion files.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,8 +17,11 @@
 
 #include <unistd.h>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "scene_sim.hpp"
 
@@ -135,12 +138,14 @@ void test_presets(void **state)
     (void)state;
     const std::vector<std::string> names = gtk::preset_names();
     assert_true(names.size() >= 3);
-    for (const char *n : {"robot", "street", "crowd"})
+    for (const char *n : {"robot", "street", "crowd", "robot-moving", "street-pan"})
         assert_true(std::find(names.begin(), names.end(), n) != names.end());
     for (const std::string &n : names) {
         const gtk::SimParams p = gtk::preset(n);
         assert_true(p.name == n);
         gtk::validate(p); // does not throw
+        // only the moving presets move
+        assert_true(gtk::camera_moves(p) == (n == "robot-moving" || n == "street-pan"));
     }
     const gtk::SimParams r = gtk::preset("robot");
     assert_int_equal(r.width, 640);
@@ -193,6 +198,17 @@ void test_validate(void **state)
     assert_true(rejects([](gtk::SimParams &p) { p.far_row = p.horizon - 5; }, "far_row"));
     assert_true(rejects([](gtk::SimParams &p) { p.occluders.push_back({0, 0, -1, 5, gtk::OccluderKind::Pillar}); },
                         "occluders"));
+    assert_true(rejects([](gtk::SimParams &p) { p.focal = 0; }, "focal"));
+    assert_true(rejects([](gtk::SimParams &p) { p.pan_period = 0; }, "pan_period"));
+    assert_true(rejects([](gtk::SimParams &p) { p.cam_speed = NAN; }, "cam_speed"));
+    assert_true(rejects([](gtk::SimParams &p) { p.pan_amplitude = 120; }, "pan_amplitude"));
+    // occluders are image rectangles: a moving camera refuses them
+    assert_true(rejects([](gtk::SimParams &p) { p.cam_speed = 1.0; }, "occluders"));
+    assert_true(rejects([](gtk::SimParams &p) {
+        p.occluder_count = 0;
+        p.occluders.push_back({0, 0, 5, 5, gtk::OccluderKind::Pillar});
+        p.pan_rate = 3.0;
+    }, "occluders"));
     // the Scene validates too
     gtk::SimParams p = gtk::preset("robot");
     p.frames = 0;
@@ -294,7 +310,7 @@ void test_counts_crowd(void **state)
 void test_truth_valid(void **state)
 {
     (void)state;
-    for (const char *name : {"robot", "street", "crowd"}) {
+    for (const char *name : {"robot", "street", "crowd", "robot-moving", "street-pan"}) {
         const gtk::SimParams p = gtk::preset(name);
         const auto frames = run(p, 11, 120);
         size_t partly_outside = 0, rows = 0, occluded = 0;
@@ -355,7 +371,7 @@ void test_perspective(void **state)
 void test_detections(void **state)
 {
     (void)state;
-    for (const char *name : {"robot", "street", "crowd"}) {
+    for (const char *name : {"robot", "street", "crowd", "robot-moving", "street-pan"}) {
         const gtk::SimParams p = gtk::preset(name);
         const auto frames = run(p, 21, 150);
         size_t visible = 0, found = 0, fps = 0, fp_low = 0, fp_high = 0, tp = 0, tp_conf_ok = 0, outside = 0;
@@ -855,6 +871,358 @@ void test_render(void **state)
         assert_true(cv::norm(means[0] - means[1]) > 1.0);
 }
 
+// ---- the moving camera ----------------------------------------------------------------
+
+struct Motion {
+    std::vector<gtk::Mat3> h;    // per frame, from cmc.txt (index 0: frame 1)
+    std::vector<gtk::Affine> a;  // from cmc_affine.txt
+};
+
+// Reads cmc.txt and cmc_affine.txt, checking their layout: one line per
+// frame, in order, 10 and 7 numbers.
+Motion read_motion(const fs::path &dir, int frames)
+{
+    Motion m;
+    const auto h = read_csv(dir / "cmc.txt"), a = read_csv(dir / "cmc_affine.txt");
+    assert_int_equal(h.size(), (size_t)frames);
+    assert_int_equal(a.size(), (size_t)frames);
+    for (int f = 1; f <= frames; f++) {
+        const auto &rh = h[(size_t)(f - 1)], &ra = a[(size_t)(f - 1)];
+        assert_int_equal(rh.size(), 10);
+        assert_int_equal(ra.size(), 7);
+        assert_true(rh[0] == std::to_string(f) && ra[0] == std::to_string(f));
+        gtk::Mat3 hm{};
+        gtk::Affine am{};
+        for (size_t i = 0; i < 9; i++) {
+            size_t used = 0;
+            hm[i] = std::stod(rh[i + 1], &used);
+            assert_int_equal(used, rh[i + 1].size());
+            assert_true(std::isfinite(hm[i]));
+        }
+        for (size_t i = 0; i < 6; i++) {
+            size_t used = 0;
+            am[i] = std::stod(ra[i + 1], &used);
+            assert_int_equal(used, ra[i + 1].size());
+            assert_true(std::isfinite(am[i]));
+        }
+        assert_true(hm[8] == 1.0);
+        m.h.push_back(hm);
+        m.a.push_back(am);
+    }
+    return m;
+}
+
+void map_h(const gtk::Mat3 &h, double x, double y, double &xo, double &yo)
+{
+    const double w = h[6] * x + h[7] * y + h[8];
+    xo = (h[0] * x + h[1] * y + h[2]) / w;
+    yo = (h[3] * x + h[4] * y + h[5]) / w;
+}
+
+bool is_identity(const gtk::Mat3 &h) { return h == gtk::Mat3{1, 0, 0, 0, 1, 0, 0, 0, 1}; }
+
+// a small deterministic generator for the tests' random points
+struct TestRng {
+    uint64_t s;
+    double uniform()
+    {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return (double)(s >> 11) * (1.0 / 9007199254740992.0);
+    }
+};
+
+void test_moving_determinism(void **state)
+{
+    (void)state;
+    for (const char *name : {"robot-moving", "street-pan"}) {
+        gtk::SimParams p = gtk::preset(name);
+        const auto a = run(p, 42, 100), b = run(p, 42, 100), c = run(p, 43, 100);
+        assert_true(same_frames(a, b));
+        assert_false(same_frames(a, c));
+        p.frames = 80;
+        TempDir d1("mv1"), d2("mv2"), d3("mv3");
+        gtk::write_sequence(d1.path.string(), p, 7, false);
+        gtk::write_sequence(d2.path.string(), p, 7, false);
+        gtk::write_sequence(d3.path.string(), p, 8, false);
+        for (const char *f : {"gt/gt.txt", "det/det.txt", "cmc.txt", "cmc_affine.txt"}) {
+            const std::string x = slurp(d1.path / f), y = slurp(d2.path / f), z = slurp(d3.path / f);
+            assert_true(x.size() > 1000);
+            assert_true(x == y);
+            assert_true(x != z); // the shake depends on the seed
+        }
+    }
+}
+
+// cmc.txt and cmc_affine.txt: one line per frame; identity for frame 1 and
+// for a still camera; the homography of the API
+void test_cmc_files(void **state)
+{
+    (void)state;
+    TempDir d("cmc"), still("cmc_still");
+    gtk::SimParams p = gtk::preset("robot-moving");
+    p.frames = 50;
+    gtk::write_sequence(d.path.string(), p, 3, false);
+    const Motion m = read_motion(d.path, 50);
+    assert_true(slurp(d.path / "cmc.txt").rfind("1,1,0,0,0,1,0,0,0,1\n", 0) == 0);
+    assert_true(slurp(d.path / "cmc_affine.txt").rfind("1,1,0,0,0,1,0\n", 0) == 0);
+    for (int f = 2; f <= 50; f++)
+        assert_false(is_identity(m.h[(size_t)(f - 1)]));
+    // the same as the API's homographies between the Scene's poses
+    gtk::Scene s(p, 3);
+    s.step();
+    gtk::CameraPose prev = s.camera();
+    for (int f = 2; f <= 50; f++) {
+        s.step();
+        const gtk::Mat3 h = gtk::ground_homography(p, prev, s.camera());
+        const gtk::Affine a = gtk::affine_fit(p, h);
+        for (size_t i = 0; i < 9; i++)
+            assert_true(h[i] == m.h[(size_t)(f - 1)][i]); // written exactly
+        for (size_t i = 0; i < 6; i++)
+            assert_true(a[i] == m.a[(size_t)(f - 1)][i]);
+        prev = s.camera();
+    }
+    // the affine is the least-squares fit to the homography over a 32 x 24
+    // grid of pixel-cell centres (all showing the ground here)
+    {
+        const gtk::Mat3 &h = m.h[10];
+        cv::Mat A(32 * 24, 3, CV_64F), bx(32 * 24, 1, CV_64F), by(32 * 24, 1, CV_64F);
+        int r = 0;
+        for (int j = 0; j < 24; j++)
+            for (int i = 0; i < 32; i++, r++) {
+                const double x = (i + 0.5) * p.width / 32, y = (j + 0.5) * p.height / 24;
+                double xo, yo;
+                map_h(h, x, y, xo, yo);
+                A.at<double>(r, 0) = x;
+                A.at<double>(r, 1) = y;
+                A.at<double>(r, 2) = 1.0;
+                bx.at<double>(r) = xo;
+                by.at<double>(r) = yo;
+            }
+        cv::Mat sx, sy;
+        cv::solve(A, bx, sx, cv::DECOMP_SVD);
+        cv::solve(A, by, sy, cv::DECOMP_SVD);
+        const gtk::Affine &a = m.a[10];
+        for (int i = 0; i < 3; i++) {
+            const double tol = i == 2 ? 1e-6 : 1e-9;
+            assert_true(std::fabs(a[(size_t)i] - sx.at<double>(i)) < tol);
+            assert_true(std::fabs(a[(size_t)(3 + i)] - sy.at<double>(i)) < tol);
+        }
+    }
+    // a pose to itself: identity
+    const gtk::Mat3 id = gtk::ground_homography(p, prev, prev);
+    for (size_t i = 0; i < 9; i++)
+        assert_true(std::fabs(id[i] - (i % 4 == 0 ? 1.0 : 0.0)) < 1e-12);
+
+    gtk::SimParams q = gtk::preset("robot");
+    q.frames = 40;
+    gtk::write_sequence(still.path.string(), q, 3, false);
+    const Motion n = read_motion(still.path, 40);
+    for (size_t f = 0; f < 40; f++) {
+        assert_true(is_identity(n.h[f]));
+        assert_true(n.a[f] == (gtk::Affine{1, 0, 0, 0, 1, 0}));
+    }
+}
+
+// The key property: the written transform takes a static ground point's
+// projection in frame f-1 to its projection in frame f (the homography
+// exactly, the affine closely), and the camera really moves.
+void test_cmc_ground_points(void **state)
+{
+    (void)state;
+    for (const char *name : {"robot-moving", "street-pan"}) {
+        gtk::SimParams p = gtk::preset(name);
+        const int frames = (int)std::lround(p.pan_period * p.fps) + 30; // a whole sweep
+        p.frames = frames;
+        TempDir d("cmcpts");
+        gtk::write_sequence(d.path.string(), p, 5, false);
+        const Motion m = read_motion(d.path, frames);
+        gtk::Scene s(p, 5);
+        s.step();
+        TestRng rng{99};
+        double err_h = 0, err_a = 0, sum_a = 0, sum_d = 0, yaw_lo = 1e9, yaw_hi = -1e9;
+        size_t n = 0;
+        for (int f = 2; f <= frames; f++) {
+            // random static ground points seen in frame f-1
+            std::vector<std::array<double, 4>> pts; // X, Z, u, v in frame f-1
+            for (int k = 0; k < 20; k++) {
+                const double u = rng.uniform() * p.width, v = rng.uniform() * p.height;
+                double X, Z, u2, v2;
+                assert_true(s.ground_point(u, v, X, Z));
+                assert_true(s.project(X, Z, u2, v2));
+                assert_true(std::fabs(u2 - u) < 1e-7 && std::fabs(v2 - v) < 1e-7);
+                pts.push_back({X, Z, u, v});
+            }
+            s.step();
+            const gtk::CameraPose c = s.camera();
+            yaw_lo = std::min(yaw_lo, c.yaw);
+            yaw_hi = std::max(yaw_hi, c.yaw);
+            const gtk::Mat3 &h = m.h[(size_t)(f - 1)];
+            const gtk::Affine &a = m.a[(size_t)(f - 1)];
+            for (const auto &q : pts) {
+                double u, v, hu, hv;
+                if (!s.project(q[0], q[1], u, v))
+                    continue;
+                map_h(h, q[2], q[3], hu, hv);
+                err_h = std::max(err_h, std::hypot(hu - u, hv - v));
+                const double au = a[0] * q[2] + a[1] * q[3] + a[2], av = a[3] * q[2] + a[4] * q[3] + a[5];
+                const double ea = std::hypot(au - u, av - v);
+                err_a = std::max(err_a, ea);
+                sum_a += ea;
+                sum_d += std::hypot(u - q[2], v - q[3]);
+                n++;
+            }
+        }
+        const gtk::CameraPose end = s.camera();
+        const double travelled = std::hypot(end.x, end.z), seconds = (frames - 1) / p.fps;
+        printf("%s: %zu points, homography error at most %.2g px, affine error mean %.3f px, at most %.2f px; "
+               "static points move %.2f px/frame; camera %.2f m in %.1f s, yaw %.1f..%.1f deg\n",
+               name, n, err_h, sum_a / n, err_a, sum_d / n, travelled, seconds, yaw_lo * 180 / M_PI,
+               yaw_hi * 180 / M_PI);
+        assert_true(n > 0.95 * 20 * (frames - 1));
+        assert_true(err_h < 1e-6);             // exact, to the printed precision
+        // an approximation: panning a camera that looks down bends the image
+        // motion (its bottom turns faster than its top), and driving forward
+        // spreads it by depth, which no affine follows
+        assert_true(sum_a / n < 0.25 * sum_d / n && err_a < 10.0);
+        assert_true(sum_d / n > 3.0);          // several pixels per frame
+        // the camera pans by tens of degrees and the robot drives at its speed
+        assert_true(yaw_hi - yaw_lo > 1.5 * p.pan_amplitude * M_PI / 180.0);
+        assert_true(std::fabs(travelled - p.cam_speed * seconds * 0.98) < 0.03 * p.cam_speed * seconds + 1e-9);
+    }
+}
+
+// Ground truth with a moving camera: valid boxes in perspective, people who
+// stand still follow the homography exactly, people out of view keep their
+// id when the camera turns back, and driving forward makes boxes grow.
+void test_moving_truth(void **state)
+{
+    (void)state;
+    for (const char *name : {"robot-moving", "street-pan"}) {
+        gtk::SimParams p = gtk::preset(name);
+        size_t still = 0, rows = 0, returned = 0;
+        double growth = 0;
+        size_t pairs = 0;
+        double mean_count = 0;
+        for (uint64_t seed = 1; seed <= 3; seed++) {
+            TempDir d("mvtruth");
+            gtk::write_sequence(d.path.string(), p, seed, false);
+            const Motion m = read_motion(d.path, p.frames);
+            const auto frames = run(p, seed, p.frames);
+            std::map<int, gtk::Truth> last;
+            std::map<int, int> last_frame;
+            for (const auto &f : frames) {
+                mean_count += (double)f.truth.size() / (3.0 * p.frames);
+                for (const gtk::Truth &t : f.truth) {
+                    rows++;
+                    assert_true(t.w > 0 && t.h > 0 && std::isfinite(t.x) && std::isfinite(t.y));
+                    assert_true(t.x < p.width && t.x + t.w > 0 && t.y < p.height && t.y + t.h > 0);
+                    assert_true(t.w / t.h >= 0.35f && t.w / t.h <= 0.45f);
+                    const double k = t.h / ((double)t.y + t.h - p.horizon);
+                    assert_true(k >= p.height_slope * 1.5 / 1.7 * 0.999 && k <= p.height_slope * 1.95 / 1.7 * 1.001);
+                    const auto it = last.find(t.id);
+                    if (it != last.end() && last_frame[t.id] == f.index - 1) {
+                        const gtk::Truth &o = it->second;
+                        double fx, fy;
+                        map_h(m.h[(size_t)(f.index - 1)], o.x + o.w / 2.0, (double)o.y + o.h, fx, fy);
+                        if (std::hypot(fx - (t.x + t.w / 2.0), fy - ((double)t.y + t.h)) < 0.01)
+                            still++;
+                        growth += std::log(t.h / o.h);
+                        pairs++;
+                    } else if (it != last.end()) {
+                        returned++; // back in view after a gap, with its id
+                    }
+                    last[t.id] = t;
+                    last_frame[t.id] = f.index;
+                }
+            }
+        }
+        printf("%s: %zu rows (%.1f people per frame), %zu still pairs, %zu returns, box growth %.4f per frame\n",
+               name, rows, mean_count, still, returned, growth / pairs);
+        assert_true(still >= 20);
+        assert_true(returned >= 1);
+        assert_true(mean_count > 0.6 * p.targets && mean_count < 1.4 * p.targets);
+        if (p.cam_speed > 0)
+            assert_true(growth / pairs > 0.003); // boxes grow as the camera approaches
+    }
+}
+
+// Rendered frames: the ground has corners, it moves as the homography says,
+// and optical flow on it recovers the homography (what the demo's --cmc does).
+void test_moving_render(void **state)
+{
+    (void)state;
+    for (const char *name : {"robot-moving", "street-pan"}) {
+        gtk::SimParams p = gtk::preset(name);
+        gtk::Scene s(p, 3);
+        gtk::Scene::Frame f0;
+        for (int i = 0; i < 20; i++)
+            f0 = s.step();
+        cv::Mat a, b;
+        s.render(a);
+        const gtk::CameraPose c0 = s.camera();
+        const gtk::Scene::Frame f1 = s.step();
+        s.render(b);
+        const gtk::Mat3 h = gtk::ground_homography(p, c0, s.camera());
+        // the background: away from people in either frame
+        cv::Mat mask(p.height, p.width, CV_8U, cv::Scalar(255));
+        for (const gtk::Scene::Frame *f : {(const gtk::Scene::Frame *)&f0, &f1})
+            for (const gtk::Truth &t : f->truth)
+                cv::rectangle(mask, cv::Rect((int)t.x - 6, (int)t.y - 6, (int)t.w + 12, (int)t.h + 12), cv::Scalar(0),
+                              cv::FILLED);
+        cv::Mat ga, gb;
+        cv::cvtColor(a, ga, cv::COLOR_BGR2GRAY);
+        cv::cvtColor(b, gb, cv::COLOR_BGR2GRAY);
+        std::vector<cv::Point2f> corners;
+        cv::goodFeaturesToTrack(ga, corners, 400, 0.01, 8, mask);
+        // the homography in pixel-index coordinates (pixel centres at integers)
+        const cv::Mat hc = (cv::Mat_<double>(3, 3) << h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7], h[8]);
+        const cv::Mat t_in = (cv::Mat_<double>(3, 3) << 1, 0, 0.5, 0, 1, 0.5, 0, 0, 1);
+        const cv::Mat t_out = (cv::Mat_<double>(3, 3) << 1, 0, -0.5, 0, 1, -0.5, 0, 0, 1);
+        const cv::Mat hi = t_out * hc * t_in;
+        cv::Mat warped, valid;
+        cv::warpPerspective(ga, warped, hi, ga.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+        cv::warpPerspective(cv::Mat(ga.size(), CV_8U, cv::Scalar(255)), valid, hi, ga.size(), cv::INTER_NEAREST,
+                            cv::BORDER_CONSTANT, cv::Scalar(0));
+        cv::Mat m2 = mask & valid;
+        cv::erode(m2, m2, cv::Mat(), cv::Point(-1, -1), 2);
+        cv::Mat dw, ds;
+        cv::absdiff(warped, gb, dw);
+        cv::absdiff(ga, gb, ds);
+        const double diff_warped = cv::mean(dw, m2)[0], diff_still = cv::mean(ds, m2)[0];
+        // optical flow on the corners, a RANSAC homography: close to the truth
+        std::vector<cv::Point2f> moved;
+        std::vector<uchar> ok;
+        std::vector<float> err;
+        cv::calcOpticalFlowPyrLK(ga, gb, corners, moved, ok, err, cv::Size(21, 21), 3);
+        std::vector<cv::Point2f> pa, pb;
+        for (size_t i = 0; i < corners.size(); i++)
+            if (ok[i]) {
+                pa.push_back(corners[i]);
+                pb.push_back(moved[i]);
+            }
+        const cv::Mat est = cv::findHomography(pa, pb, cv::RANSAC, 1.0);
+        assert_false(est.empty());
+        const cv::Mat ec = t_in * est * t_out; // back to the files' coordinates
+        double est_err = 0;
+        int n = 0;
+        for (int y = 20; y < p.height; y += 40)
+            for (int x = 20; x < p.width; x += 40) {
+                double hx, hy;
+                map_h(h, x, y, hx, hy);
+                const cv::Mat q = ec * (cv::Mat_<double>(3, 1) << x, y, 1.0);
+                est_err += std::hypot(q.at<double>(0) / q.at<double>(2) - hx, q.at<double>(1) / q.at<double>(2) - hy);
+                n++;
+            }
+        est_err /= n;
+        printf("%s: %zu corners off people, %zu tracked; background difference %.1f still, %.1f after the "
+               "homography; flow estimate off by %.3f px on average\n",
+               name, corners.size(), pa.size(), diff_still, diff_warped, est_err);
+        assert_true(corners.size() >= 150);
+        assert_true(diff_warped < 0.4 * diff_still);
+        assert_true(est_err < 0.5);
+    }
+}
+
 } // namespace
 
 int main(void)
@@ -879,6 +1247,11 @@ int main(void)
         cmocka_unit_test(test_files),
         cmocka_unit_test(test_images),
         cmocka_unit_test(test_render),
+        cmocka_unit_test(test_moving_determinism),
+        cmocka_unit_test(test_cmc_files),
+        cmocka_unit_test(test_cmc_ground_points),
+        cmocka_unit_test(test_moving_truth),
+        cmocka_unit_test(test_moving_render),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
