@@ -5,14 +5,14 @@
 /* Also rejects boxes whose centre overflows float (x + w/2 = inf) and sides
  * above GENTRACK_MAX_BOX_SIDE, so every box the pipeline sees has areas and
  * squared sides far inside float range. */
-static int det_usable(const gentrack_detection *d)
+int gentrack_det_usable(const gentrack_detection *d)
 {
     gentrack_box b = gentrack_box_from_tlwh(d->x, d->y, d->w, d->h);
     return isfinite(d->x) && isfinite(d->y) && gentrack_box_valid(&b) && b.w <= GENTRACK_MAX_BOX_SIDE &&
            b.h <= GENTRACK_MAX_BOX_SIDE && !isnan(d->confidence);
 }
 
-static float clamp_conf(float c)
+float gentrack_det_confidence(float c)
 {
     return c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
 }
@@ -21,7 +21,7 @@ static float clamp_conf(float c)
  * so the kept set is deterministic. */
 static int below(const gentrack_detection *in, uint32_t a, uint32_t b)
 {
-    float ca = clamp_conf(in[a].confidence), cb = clamp_conf(in[b].confidence);
+    float ca = gentrack_det_confidence(in[a].confidence), cb = gentrack_det_confidence(in[b].confidence);
     return ca < cb || (ca == cb && a > b);
 }
 
@@ -89,7 +89,7 @@ void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32
     *rejected = 0;
     *dropped = 0;
     for (i = 0; i < n; i++) {
-        if (!det_usable(&in[i])) {
+        if (!gentrack_det_usable(&in[i])) {
             (*rejected)++;
             continue;
         }
@@ -111,13 +111,13 @@ void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32
          * restore input order cheaply by a second pass */
         uint32_t k = 0;
         for (i = 0; i < n; i++)
-            if (det_usable(&in[i]))
+            if (gentrack_det_usable(&in[i]))
                 heap[k++] = i;
     }
     for (i = 0; i < kept; i++) {
         const gentrack_detection *s = &in[heap[i]];
         d->box[i] = gentrack_box_from_tlwh(s->x, s->y, s->w, s->h);
-        d->conf[i] = clamp_conf(s->confidence);
+        d->conf[i] = gentrack_det_confidence(s->confidence);
         d->cls[i] = s->class_id;
         d->src[i] = heap[i];
         d->track[i] = -1;

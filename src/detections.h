@@ -13,6 +13,14 @@
  * lower input index) and the rest counted in *dropped. Kept detections stay
  * in input order. heap is scratch of d->cap uint32 entries.
  */
+/* 1 when the steps accept d: finite, positive sides up to
+ * GENTRACK_MAX_BOX_SIDE, a centre that does not overflow, a confidence that
+ * is not NaN. */
+int gentrack_det_usable(const gentrack_detection *d);
+
+/* A detection's confidence clamped to [0, 1]. */
+float gentrack_det_confidence(float c);
+
 void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, uint32_t *heap,
                           uint32_t *rejected, uint32_t *dropped);
 

@@ -84,6 +84,8 @@ const char *gentrack_strerror(gentrack_status status)
         return "config: struct_size is not sizeof(gentrack_config) (built against another gentrack.h, or not "
                "filled by gentrack_config_default)";
     case GENTRACK_ERR_CFG_IDS: return "config: id_base and id_stride must be at least 1";
+    case GENTRACK_ERR_NOT_FOUND: return "no live track has this id";
+    case GENTRACK_ERR_FULL: return "max_targets tracks are live, or no track id is left";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";

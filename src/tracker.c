@@ -745,3 +745,69 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     gentrack_lap(&sw, GENTRACK_STAGE_UPDATE);
     return GENTRACK_OK;
 }
+
+/* An update context for the calls between steps: no events (their effect is
+ * the call's return), counters into *ctr. */
+static void between_steps_ctx(gentrack_tracker *trk, gentrack_update_ctx *uc, gentrack_counters *ctr)
+{
+    memset(uc, 0, sizeof(*uc));
+    memset(ctr, 0, sizeof(*ctr));
+    uc->cfg = &trk->cfg;
+    uc->tr = &trk->tracks;
+    uc->d = &trk->dets;
+    uc->events = trk->out_events;
+    uc->event_cap = 0;
+    uc->next_id = &trk->next_id;
+    uc->ctr = ctr;
+    uc->remove = trk->remove;
+    uc->steps = 1.0f;
+}
+
+gentrack_status gentrack_track_history(const gentrack_tracker *trk, uint32_t id, gentrack_rect *out, uint32_t cap,
+                                       uint32_t *n)
+{
+    if (n)
+        *n = 0;
+    if (!trk || !n || (cap > 0 && !out))
+        return GENTRACK_ERR_NULL;
+    if (trk->magic != GENTRACK_MAGIC || trk->arena != (const void *)trk)
+        return GENTRACK_ERR_CORRUPT;
+    return gentrack_update_history(&trk->tracks, trk->cfg.history_len, id, out, cap, n) ? GENTRACK_OK
+                                                                                         : GENTRACK_ERR_NOT_FOUND;
+}
+
+gentrack_status gentrack_remove_track(gentrack_tracker *trk, uint32_t id)
+{
+    gentrack_update_ctx uc;
+    gentrack_counters ctr;
+    if (!trk)
+        return GENTRACK_ERR_NULL;
+    if (trk->magic != GENTRACK_MAGIC || trk->arena != (const void *)trk)
+        return GENTRACK_ERR_CORRUPT;
+    between_steps_ctx(trk, &uc, &ctr);
+    return gentrack_update_remove(&uc, id) ? GENTRACK_OK : GENTRACK_ERR_NOT_FOUND;
+}
+
+gentrack_status gentrack_add_track(gentrack_tracker *trk, const gentrack_detection *box, uint32_t *id)
+{
+    gentrack_update_ctx uc;
+    gentrack_counters ctr;
+    gentrack_box b;
+    uint32_t got;
+    if (id)
+        *id = 0;
+    if (!trk || !box)
+        return GENTRACK_ERR_NULL;
+    if (trk->magic != GENTRACK_MAGIC || trk->arena != (const void *)trk)
+        return GENTRACK_ERR_CORRUPT;
+    if (!gentrack_det_usable(box))
+        return GENTRACK_ERR_BAD_ARGUMENT;
+    between_steps_ctx(trk, &uc, &ctr);
+    b = gentrack_box_from_tlwh(box->x, box->y, box->w, box->h);
+    got = gentrack_update_start(&uc, &b, gentrack_det_confidence(box->confidence), box->class_id);
+    if (got == 0)
+        return GENTRACK_ERR_FULL;
+    if (id)
+        *id = got;
+    return GENTRACK_OK;
+}

@@ -7,11 +7,16 @@
 #include "sample.h"
 #include "velocity.h"
 
-static void emit(gentrack_update_ctx *c, uint32_t id, gentrack_event_kind kind)
+/* An event of track t with its box as it is now (for REMOVED: its last box)
+ * and, for REMOVED, the reason. */
+static void emit(gentrack_update_ctx *c, uint32_t t, gentrack_event_kind kind, uint32_t reason)
 {
     if (c->n_events < c->event_cap) {
-        c->events[c->n_events].id = id;
-        c->events[c->n_events].kind = (uint32_t)kind;
+        gentrack_event *e = &c->events[c->n_events];
+        e->id = c->tr->id[t];
+        e->kind = (uint32_t)kind;
+        e->reason = reason;
+        gentrack_box_to_tlwh(&c->tr->box[t], &e->x, &e->y, &e->w, &e->h);
         c->n_events++;
     } else {
         c->ctr->events_dropped++;
@@ -111,7 +116,7 @@ static void update_strong(gentrack_update_ctx *c, uint32_t t)
     gentrack_tracks *tr = c->tr;
     const uint32_t k = (uint32_t)tr->det[t];
     if (tr->kind[t] == GENTRACK_TRACK_WEAK)
-        emit(c, tr->id[t], GENTRACK_EVENT_RECOVERED);
+        emit(c, t, GENTRACK_EVENT_RECOVERED, 0);
     if (c->cfg->velocity_model == GENTRACK_VELOCITY_FILTER)
         gentrack_velocity_filter(c->cfg, &tr->prev[t], &tr->pred[t], &c->d->box[k], tr->hits[t],
                                  tr->lost[t] + c->steps, &tr->box[t], &tr->vel[4 * t]);
@@ -127,7 +132,7 @@ static void update_strong(gentrack_update_ctx *c, uint32_t t)
     tr->kind[t] = GENTRACK_TRACK_STRONG;
     if (!tr->confirmed[t] && tr->hits[t] >= c->cfg->confirm_hits) {
         tr->confirmed[t] = 1;
-        emit(c, tr->id[t], GENTRACK_EVENT_CONFIRMED);
+        emit(c, t, GENTRACK_EVENT_CONFIRMED, 0);
     }
     adopt_descriptor(c, t, k, 0);
 }
@@ -198,11 +203,11 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
     if (!tr->confirmed[t]) {
         /* a tentative track that misses is dropped: one miss is the usual
          * sign of a false positive */
-        c->remove[t] = 1;
+        c->remove[t] = GENTRACK_REMOVED_TENTATIVE_MISS;
         return;
     }
     if (tr->kind[t] != GENTRACK_TRACK_WEAK)
-        emit(c, tr->id[t], GENTRACK_EVENT_LOST);
+        emit(c, t, GENTRACK_EVENT_LOST, 0);
     tr->kind[t] = GENTRACK_TRACK_WEAK;
     tr->unmatched[t]++;
     tr->lost[t] += c->steps;
@@ -219,9 +224,11 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
         /* kept for re-identification: reid_s decides, not eq.10 (its age
          * says nothing about a track the association no longer sees) */
         if (tr->lost[t] >= (float)c->coast_frames + (float)c->reid_frames)
-            c->remove[t] = 1;
-    } else if (tr->age[t] >= dmax || tr->lost[t] >= (float)c->coast_frames) {
-        c->remove[t] = 1;
+            c->remove[t] = GENTRACK_REMOVED_REID_TIMEOUT;
+    } else if (tr->age[t] >= dmax) {
+        c->remove[t] = GENTRACK_REMOVED_EXPIRED;
+    } else if (tr->lost[t] >= (float)c->coast_frames) {
+        c->remove[t] = GENTRACK_REMOVED_COAST_LIMIT;
     }
 }
 
@@ -289,7 +296,10 @@ static void reidentify(gentrack_update_ctx *c)
     }
 }
 
-static void birth(gentrack_update_ctx *c, uint32_t k)
+/* A new track at box b (its class and confidence given): the index, or
+ * UINT32_MAX when max_targets tracks live (births_refused) or no id is left
+ * (ids_exhausted). */
+static uint32_t start_track(gentrack_update_ctx *c, const gentrack_box *b, float conf, int32_t cls)
 {
     gentrack_tracks *tr = c->tr;
     const uint32_t H = c->cfg->history_len;
@@ -297,42 +307,51 @@ static void birth(gentrack_update_ctx *c, uint32_t k)
     const uint32_t id = *c->next_id, stride = c->cfg->id_stride;
     if (t >= tr->cap) {
         c->ctr->births_refused++;
-        return;
+        return UINT32_MAX;
     }
     if (id == 0) {
         c->ctr->ids_exhausted++; /* every id up to 2^32 - 1 was given: none is reused */
-        return;
+        return UINT32_MAX;
     }
     tr->n++;
     tr->id[t] = id;
     *c->next_id = UINT32_MAX - id < stride ? 0u : id + stride; /* 0: none left */
-    tr->box[t] = c->d->box[k];
-    tr->prev[t] = c->d->box[k];
-    tr->pred[t] = c->d->box[k];
+    tr->box[t] = *b;
+    tr->prev[t] = *b;
+    tr->pred[t] = *b;
     memset(&tr->vel[4 * t], 0, 4 * sizeof(float));
     tr->pen[t] = 0.0f;
     tr->age[t] = 0.0f;
-    tr->conf[t] = c->d->conf[k];
+    tr->conf[t] = conf;
     tr->hits[t] = 1;
     tr->unmatched[t] = 0;
     tr->lost[t] = 0.0f;
-    tr->det[t] = (int32_t)k;
-    tr->cls[t] = c->d->cls[k];
+    tr->det[t] = -1;
+    tr->cls[t] = cls;
     tr->kind[t] = GENTRACK_TRACK_NEW;
     tr->confirmed[t] = c->cfg->confirm_hits <= 1;
     tr->cluster[t] = 0;
     tr->hist_len[t] = 0;
     tr->hist_head[t] = 0;
     gentrack_history_push(tr, t, H, &tr->box[t]);
-    tr->gbest[t] = c->d->box[k];
+    tr->gbest[t] = *b;
     tr->gbest_fit[t] = 1.0f;
     tr->has_ref[t] = 0;
     tr->n_nei[t] = 0;
     c->remove[t] = 0;
+    return t;
+}
+
+static void birth(gentrack_update_ctx *c, uint32_t k)
+{
+    const uint32_t t = start_track(c, &c->d->box[k], c->d->conf[k], c->d->cls[k]);
+    if (t == UINT32_MAX)
+        return;
+    c->tr->det[t] = (int32_t)k;
     c->d->track[k] = (int32_t)t;
-    emit(c, tr->id[t], GENTRACK_EVENT_BORN);
-    if (tr->confirmed[t])
-        emit(c, tr->id[t], GENTRACK_EVENT_CONFIRMED);
+    emit(c, t, GENTRACK_EVENT_BORN, 0);
+    if (c->tr->confirmed[t])
+        emit(c, t, GENTRACK_EVENT_CONFIRMED, 0);
     adopt_descriptor(c, t, k, 1);
 }
 
@@ -344,7 +363,7 @@ static void compact(gentrack_update_ctx *c)
     uint32_t i, w = 0;
     for (i = 0; i < tr->n; i++) {
         if (c->remove[i]) {
-            emit(c, tr->id[i], GENTRACK_EVENT_REMOVED);
+            emit(c, i, GENTRACK_EVENT_REMOVED, c->remove[i]);
             continue;
         }
         if (w != i) {
@@ -416,4 +435,62 @@ void gentrack_update_tracks(gentrack_update_ctx *c)
     for (k = 0; k < c->d->n; k++)
         if (c->d->track[k] < 0 && c->d->conf[k] >= cfg->birth_confidence)
             birth(c, k);
+}
+
+/* The live index of track id, or UINT32_MAX (ids are sorted). */
+static uint32_t find_id(const gentrack_tracks *tr, uint32_t id)
+{
+    uint32_t lo = 0, hi = tr->n;
+    while (lo < hi) {
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (tr->id[mid] < id)
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    return lo < tr->n && tr->id[lo] == id ? lo : UINT32_MAX;
+}
+
+int gentrack_update_remove(gentrack_update_ctx *c, uint32_t id)
+{
+    const uint32_t t = find_id(c->tr, id);
+    uint32_t i;
+    if (t == UINT32_MAX)
+        return 0;
+    for (i = 0; i < c->tr->n; i++)
+        c->remove[i] = 0;
+    c->remove[t] = GENTRACK_REMOVED_BY_CALLER;
+    compact(c);
+    return 1;
+}
+
+uint32_t gentrack_update_start(gentrack_update_ctx *c, const gentrack_box *b, float conf, int32_t cls)
+{
+    const uint32_t t = start_track(c, b, conf, cls);
+    if (t == UINT32_MAX)
+        return 0;
+    /* another sensor's box is trusted: confirmed, and strong for this frame */
+    c->tr->hits[t] = c->cfg->confirm_hits;
+    c->tr->confirmed[t] = 1;
+    c->tr->kind[t] = GENTRACK_TRACK_STRONG;
+    return c->tr->id[t];
+}
+
+int gentrack_update_history(const gentrack_tracks *tr, uint32_t H, uint32_t id, gentrack_rect *out, uint32_t cap,
+                            uint32_t *n)
+{
+    const uint32_t t = find_id(tr, id);
+    uint32_t k, m;
+    *n = 0;
+    if (t == UINT32_MAX)
+        return 0;
+    m = tr->hist_len[t] < cap ? tr->hist_len[t] : cap;
+    /* the newest m, oldest first */
+    for (k = 0; k < m; k++) {
+        const uint32_t at = (tr->hist_head[t] + H - (m - 1u - k)) % H;
+        const gentrack_box *b = &tr->hist[(size_t)t * H + at];
+        gentrack_box_to_tlwh(b, &out[k].x, &out[k].y, &out[k].w, &out[k].h);
+    }
+    *n = m;
+    return 1;
 }

@@ -51,4 +51,19 @@ float gentrack_median(float *x, uint32_t n);
  * order. Events go to ctx->events. */
 void gentrack_update_tracks(gentrack_update_ctx *ctx);
 
+/* Removes the live track with this id at once (the others keep their
+ * order); 1, or 0 when there is none. c needs cfg, tr, remove, events
+ * (event_cap 0 is fine) and ctr. Linear in the live tracks. */
+int gentrack_update_remove(gentrack_update_ctx *c, uint32_t id);
+
+/* Starts a confirmed, strong track at box b (another sensor's box): its id,
+ * or 0 when max_targets tracks live or no id is left (counted in c->ctr). */
+uint32_t gentrack_update_start(gentrack_update_ctx *c, const gentrack_box *b, float conf, int32_t cls);
+
+/* The newest min(cap, kept) history boxes of track id, oldest first, top-left
+ * form, into out; *n gets the count. 1, or 0 (and *n = 0) when there is no
+ * such track. */
+int gentrack_update_history(const gentrack_tracks *tr, uint32_t H, uint32_t id, gentrack_rect *out, uint32_t cap,
+                            uint32_t *n);
+
 #endif

@@ -535,6 +535,146 @@ static void test_id_base_stride(void **state)
     free(mem);
 }
 
+
+/* A track's history: the newest boxes, oldest first, the last one its
+ * current box; cap limits it; unknown ids and NULL arguments are refused. */
+static void test_track_history(void **state)
+{
+    gentrack_config c;
+    gentrack_result r;
+    gentrack_rect h[16];
+    uint32_t n, f;
+    void *mem;
+    gentrack_tracker *trk;
+    (void)state;
+    gentrack_config_default(&c);
+    trk = open_small(&c, &mem);
+    for (f = 1; f <= 5; f++) {
+        gentrack_detection d = {100.0f + 10.0f * (float)f, 150, 40, 100, 0.9f, 0};
+        assert_int_equal(gentrack_step(trk, &d, 1, f, &r), GENTRACK_OK);
+    }
+    assert_int_equal(gentrack_track_history(trk, r.tracks[0].id, h, 16, &n), GENTRACK_OK);
+    assert_int_equal(n, 5);
+    assert_true(h[4].x == r.tracks[0].x && h[4].y == r.tracks[0].y && h[4].w == r.tracks[0].w);
+    assert_true(fabsf(h[0].x - 110.0f) < 1e-3f); /* born on the first detection */
+    for (f = 1; f < 5; f++)
+        assert_true(h[f].x > h[f - 1].x); /* walking right */
+    {
+        gentrack_rect g[3];
+        assert_int_equal(gentrack_track_history(trk, r.tracks[0].id, g, 3, &n), GENTRACK_OK);
+        assert_int_equal(n, 3);
+        assert_memory_equal(g, &h[2], 3 * sizeof(gentrack_rect));
+    }
+    for (f = 6; f <= 20; f++) {
+        gentrack_detection d = {100.0f + 10.0f * (float)f, 150, 40, 100, 0.9f, 0};
+        assert_int_equal(gentrack_step(trk, &d, 1, f, &r), GENTRACK_OK);
+    }
+    assert_int_equal(gentrack_track_history(trk, r.tracks[0].id, h, 16, &n), GENTRACK_OK);
+    assert_int_equal(n, c.history_len); /* the ring holds history_len */
+    assert_true(h[n - 1].x == r.tracks[0].x);
+    assert_int_equal(gentrack_track_history(trk, 999, h, 16, &n), GENTRACK_ERR_NOT_FOUND);
+    assert_int_equal(n, 0);
+    assert_int_equal(gentrack_track_history(trk, r.tracks[0].id, NULL, 4, &n), GENTRACK_ERR_NULL);
+    assert_int_equal(gentrack_track_history(trk, r.tracks[0].id, h, 4, NULL), GENTRACK_ERR_NULL);
+    assert_int_equal(gentrack_track_history(trk, r.tracks[0].id, NULL, 0, &n), GENTRACK_OK);
+    assert_int_equal(n, 0);
+    free(mem);
+}
+
+/* REMOVED events say why and carry the last box. */
+static void test_removed_reasons(void **state)
+{
+    gentrack_config c;
+    gentrack_result r;
+    gentrack_detection d = {200, 150, 40, 100, 0.9f, 0};
+    void *mem;
+    gentrack_tracker *trk;
+    uint32_t f, e, removed = 0;
+    float last_x = 0.0f;
+    (void)state;
+    gentrack_config_default(&c);
+    trk = open_small(&c, &mem); /* confirm_hits 1 */
+    trk->cfg.confirm_hits = 3;  /* a tentative track (not a size field) */
+    assert_int_equal(gentrack_step(trk, &d, 1, 1, &r), GENTRACK_OK);
+    assert_int_equal(gentrack_step(trk, NULL, 0, 2, &r), GENTRACK_OK);
+    for (e = 0; e < r.n_events; e++)
+        if (r.events[e].kind == GENTRACK_EVENT_REMOVED) {
+            assert_int_equal(r.events[e].reason, GENTRACK_REMOVED_TENTATIVE_MISS);
+            assert_true(r.events[e].x == 200.0f && r.events[e].w == 40.0f && r.events[e].h == 100.0f);
+            removed++;
+        } else {
+            assert_int_equal(r.events[e].reason, GENTRACK_REMOVED_NONE);
+        }
+    assert_int_equal(removed, 1);
+    trk->cfg.confirm_hits = 1;
+    for (f = 3; f <= 6; f++)
+        assert_int_equal(gentrack_step(trk, &d, 1, f, &r), GENTRACK_OK);
+    for (f = 7; f < 200 && removed < 2; f++) {
+        assert_int_equal(gentrack_step(trk, NULL, 0, f, &r), GENTRACK_OK);
+        for (e = 0; e < r.n_events; e++)
+            if (r.events[e].kind == GENTRACK_EVENT_REMOVED) {
+                assert_true(r.events[e].reason == GENTRACK_REMOVED_COAST_LIMIT ||
+                            r.events[e].reason == GENTRACK_REMOVED_EXPIRED);
+                assert_true(r.events[e].x == last_x);
+                removed++;
+            }
+        if (r.n_tracks == 1)
+            last_x = r.tracks[0].x;
+    }
+    assert_int_equal(removed, 2);
+    free(mem);
+}
+
+/* Removing one track keeps the others and their order; adding one from
+ * another sensor's box gives a confirmed track the next detection matches. */
+static void test_remove_and_add(void **state)
+{
+    gentrack_config c;
+    gentrack_result r;
+    gentrack_detection d[3] = {{50, 50, 40, 100, 0.9f, 0}, {250, 50, 40, 100, 0.9f, 0}, {450, 50, 40, 100, 0.9f, 0}};
+    gentrack_detection bad = {NAN, 0, 40, 100, 0.9f, 0}, other = {300, 300, 40, 100, 0.7f, 2};
+    void *mem;
+    gentrack_tracker *trk;
+    uint32_t id = 123, k;
+    (void)state;
+    gentrack_config_default(&c);
+    trk = open_small(&c, &mem);
+    assert_int_equal(gentrack_step(trk, d, 3, 1, &r), GENTRACK_OK);
+    assert_int_equal(gentrack_remove_track(trk, 2), GENTRACK_OK);
+    assert_int_equal(gentrack_remove_track(trk, 2), GENTRACK_ERR_NOT_FOUND);
+    assert_int_equal(gentrack_remove_track(NULL, 2), GENTRACK_ERR_NULL);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    assert_int_equal(gentrack_step(trk, d, 3, 2, &r), GENTRACK_OK);
+    assert_int_equal(r.n_tracks, 3); /* 1 and 3 matched, the middle one born again as 4 */
+    assert_int_equal(r.tracks[0].id, 1);
+    assert_int_equal(r.tracks[1].id, 3);
+    assert_int_equal(r.tracks[2].id, 4);
+    assert_int_equal(r.tracks[2].det_index, 1);
+
+    assert_int_equal(gentrack_add_track(trk, &bad, &id), GENTRACK_ERR_BAD_ARGUMENT);
+    assert_int_equal(id, 0);
+    assert_int_equal(gentrack_add_track(trk, &other, &id), GENTRACK_OK);
+    assert_int_equal(id, 5);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    {
+        gentrack_detection all[4] = {d[0], d[1], d[2], other};
+        all[3].x += 3.0f;
+        assert_int_equal(gentrack_step(trk, all, 4, 3, &r), GENTRACK_OK);
+    }
+    assert_int_equal(r.n_tracks, 4);
+    assert_int_equal(r.tracks[3].id, 5);
+    assert_int_equal(r.tracks[3].det_index, 3);
+    assert_int_equal(r.tracks[3].class_id, 2);
+    assert_true(r.tracks[3].confirmed && r.tracks[3].reported);
+    for (k = 0; k < 4; k++) { /* fill the tracker: max_targets 8 */
+        gentrack_detection x = {20.0f + 150.0f * (float)k, 400, 30, 60, 0.9f, 0};
+        assert_int_equal(gentrack_add_track(trk, &x, NULL), GENTRACK_OK);
+    }
+    assert_int_equal(gentrack_add_track(trk, &other, &id), GENTRACK_ERR_FULL);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    free(mem);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -551,6 +691,9 @@ int main(void)
         cmocka_unit_test(test_absurd_capacities),
         cmocka_unit_test(test_classes),
         cmocka_unit_test(test_id_base_stride),
+        cmocka_unit_test(test_track_history),
+        cmocka_unit_test(test_removed_reasons),
+        cmocka_unit_test(test_remove_and_add),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -108,7 +108,9 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_VERSION = 36,     /* cfg->struct_size is not sizeof(gentrack_config): the caller was built
                                        against another gentrack.h (or did not call gentrack_config_default) */
     GENTRACK_ERR_CFG_IDS = 37,         /* id_base or id_stride is 0 */
-    GENTRACK_STATUS_COUNT_ = 38         /* not a status: number of codes */
+    GENTRACK_ERR_NOT_FOUND = 38,       /* no live track has this id */
+    GENTRACK_ERR_FULL = 39,            /* max_targets tracks live, or no track id is left */
+    GENTRACK_STATUS_COUNT_ = 40         /* not a status: number of codes */
 } gentrack_status;
 
 /* A short English sentence for a status; never NULL (unknown codes get a
@@ -505,12 +507,24 @@ typedef enum gentrack_event_kind {
     GENTRACK_EVENT_CONFIRMED = 1, /* a track reached confirm_hits */
     GENTRACK_EVENT_LOST = 2,      /* a strong track became weak */
     GENTRACK_EVENT_RECOVERED = 3, /* a weak track was matched again */
-    GENTRACK_EVENT_REMOVED = 4    /* a track expired (eq.10) or a tentative track missed */
+    GENTRACK_EVENT_REMOVED = 4    /* a track was removed; reason says why */
 } gentrack_event_kind;
+
+/* Why a track was removed (gentrack_event.reason of a REMOVED event). */
+typedef enum gentrack_removal_reason {
+    GENTRACK_REMOVED_NONE = 0,           /* not a REMOVED event */
+    GENTRACK_REMOVED_EXPIRED = 1,        /* eq.10: its age reached max_age */
+    GENTRACK_REMOVED_TENTATIVE_MISS = 2, /* missed before it was confirmed */
+    GENTRACK_REMOVED_COAST_LIMIT = 3,    /* coasted max_coast_s */
+    GENTRACK_REMOVED_REID_TIMEOUT = 4,   /* kept reid_s more for re-identification, not found */
+    GENTRACK_REMOVED_BY_CALLER = 5       /* gentrack_remove_track (no event: the call returns) */
+} gentrack_removal_reason;
 
 typedef struct gentrack_event {
     uint32_t id;
     uint32_t kind;              /* gentrack_event_kind */
+    uint32_t reason;            /* gentrack_removal_reason (REMOVED events; 0 otherwise) */
+    float x, y, w, h;           /* the track's box at the event, top-left form; for REMOVED its last box */
 } gentrack_event;
 
 /* Per-frame counters: what the step did, including everything it refused. */
@@ -687,6 +701,40 @@ GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_step(gentrack_tracker *
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_step_with_descriptors(gentrack_tracker *trk, const gentrack_detection *dets,
                                                             uint32_t n_dets, const float *descriptors,
                                                             uint32_t frame, gentrack_result *out);
+
+/* ---- tracks as a user sees them (0.2) ---------------------------------------- */
+
+/*
+ * The newest min(cap, history_len) boxes of live track id (top-left form,
+ * oldest first; the last one is its current box) into out[0..*n). out may be
+ * NULL when cap is 0. GENTRACK_ERR_NOT_FOUND (and *n = 0) when no live track
+ * has this id, GENTRACK_ERR_NULL for a NULL trk or n, or out with cap > 0.
+ * Reads only; linear in cap.
+ */
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_track_history(const gentrack_tracker *trk, uint32_t id,
+                                                                       gentrack_rect *out, uint32_t cap,
+                                                                       uint32_t *n);
+
+/*
+ * Removes live track id now (a person the robot knows left, a false track
+ * the operator dismissed); the others keep their ids and order.
+ * GENTRACK_ERR_NOT_FOUND when there is none. The last gentrack_result's
+ * arrays no longer describe the tracker. Linear in the live tracks.
+ */
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_remove_track(gentrack_tracker *trk, uint32_t id);
+
+/*
+ * Starts a track from another sensor's box (a lidar cluster projected into
+ * the image, a person a second camera handed over): confirmed at once, zero
+ * velocity, class and confidence from box; it is predicted and matched from
+ * the next step on and reported then. *id gets its id (id may be NULL).
+ * GENTRACK_ERR_BAD_ARGUMENT for a box the steps would reject (non-finite,
+ * non-positive or too large sides, NaN confidence), GENTRACK_ERR_FULL when
+ * max_targets tracks live or no id is left. The last gentrack_result's
+ * arrays no longer describe the tracker. Constant time.
+ */
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_add_track(gentrack_tracker *trk,
+                                                                   const gentrack_detection *box, uint32_t *id);
 
 #ifdef __cplusplus
 }
