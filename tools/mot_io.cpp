@@ -502,6 +502,16 @@ ResultsWriter::~ResultsWriter()
 
 void ResultsWriter::write(int frame, uint32_t id, float x, float y, float w, float h, float conf)
 {
+    write_row(frame, id, x, y, w, h, conf);
+}
+
+void ResultsWriter::write_detection(int frame, float x, float y, float w, float h, float conf)
+{
+    write_row(frame, -1, x, y, w, h, conf);
+}
+
+void ResultsWriter::write_row(int frame, long long id, float x, float y, float w, float h, float conf)
+{
     if (committed_ || !file_)
         throw ToolError(path_ + ": write after commit()");
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(w) || !std::isfinite(h) || !std::isfinite(conf))

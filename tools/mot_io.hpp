@@ -138,6 +138,9 @@ public:
     void write(int frame, uint32_t id, float x, float y, float w, float h, float conf);
     // One track of a gentrack_result (its box and confidence).
     void write(int frame, const gentrack_track &track);
+    // One detection as a det.txt row, frame,-1,x,y,w,h,conf,-1,-1,-1, which
+    // read_detections reads back (the demo's --save-det).
+    void write_detection(int frame, float x, float y, float w, float h, float conf);
 
     // Finishes the file: flush, check, close, rename to path().
     void commit();
@@ -148,6 +151,7 @@ public:
     bool committed() const { return committed_; }
 
 private:
+    void write_row(int frame, long long id, float x, float y, float w, float h, float conf);
     std::string path_;
     std::string partial_;
     std::FILE *file_ = nullptr;
