@@ -1,6 +1,7 @@
-// gentrack-demo: runs the tracker on a MOTChallenge sequence folder and writes
-// MOTChallenge results, optionally an annotated video. All file I/O, OpenCV and
-// HoG live here; the library only sees detections and descriptors.
+// gentrack-demo: runs the tracker on a MOTChallenge sequence folder or a video
+// file and writes MOTChallenge results, optionally an annotated video. All file
+// I/O, OpenCV, HoG and the people detector live here; the library only sees
+// detections and descriptors.
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,10 +20,13 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include "colour.hpp"
 #include "config_file.hpp"
@@ -36,21 +40,30 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 const char *kUsage =
-    "usage: gentrack-demo --seq DIR --out FILE [options]\n"
+    "usage: gentrack-demo (--seq DIR | --input VIDEO) --out FILE [options]\n"
     "\n"
     "Tracks a MOTChallenge sequence folder (seqinfo.ini, det/det.txt, optional img1/)\n"
-    "and writes MOTChallenge results: frame,id,x,y,w,h,conf,-1,-1,-1 (confirmed tracks).\n"
+    "or a video file and writes MOTChallenge results: frame,id,x,y,w,h,conf,-1,-1,-1\n"
+    "(confirmed tracks; frames numbered from 1).\n"
     "\n"
     "  --seq DIR        sequence folder\n"
+    "  --input VIDEO    a video file instead (anything OpenCV's VideoCapture reads);\n"
+    "                   frame rate and size from the video; needs --det or --detector\n"
     "  --out FILE       results file (written as FILE.partial, renamed when complete)\n"
-    "  --det FILE       detections instead of DIR/det/det.txt\n"
+    "  --det FILE       detections, MOTChallenge det.txt (with --seq: instead of\n"
+    "                   DIR/det/det.txt; with --input: frame 1 is the video's first)\n"
+    "  --detector hog   detect people in every frame (OpenCV's HOG people detector)\n"
+    "                   instead of reading detections (with --seq: in img1/)\n"
+    "  --detector-width W  frames wider than W pixels are scaled down to W for the\n"
+    "                   detector, boxes scaled back (default 1920; 0: never)\n"
+    "  --save-det FILE  also write the detector's detections as det.txt (for --det)\n"
     "  --video FILE     annotated video (.mp4 or .avi); blank canvas without img1/\n"
     "  --assoc MODE     association: auto (default), clustered, region, global\n"
     "  --seed N         PRNG seed (default: the library's)\n"
     "  --config FILE    library parameters, key = value (see --print-config)\n"
     "  --frames A:B     only frames A..B (1-based, inclusive; A: or :B allowed)\n"
-    "  --no-appearance  ignore img1/ and track on motion alone\n"
-    "  --appearance KIND  descriptor computed from img1/ for each box:\n"
+    "  --no-appearance  ignore the images and track on motion alone\n"
+    "  --appearance KIND  descriptor per box from the images (img1/ or the video):\n"
     "                   hog-colour (default): HoG (shape) and colour histograms (clothes),\n"
     "                     both from per-frame integral images, 128 floats;\n"
     "                   hog: HoG alone, the paper's descriptor, 72 floats;\n"
@@ -62,7 +75,9 @@ const char *kUsage =
     "  --help           this text\n";
 
 struct Options {
-    std::string seq, out, det, video, config;
+    std::string seq, input, out, det, video, config;
+    std::string detector, save_det; // detector: "" (read detections) or "hog"
+    int detector_width = 1920;      // 0: detect at full size
     bool have_assoc = false;
     uint32_t assoc_mode = GENTRACK_ASSOC_AUTO;
     bool have_seed = false;
@@ -124,8 +139,20 @@ Options parse_args(int argc, char **argv)
             std::cout << kUsage;
             std::exit(0);
         } else if (a == "--seq") o.seq = value();
+        else if (a == "--input") o.input = value();
         else if (a == "--out") o.out = value();
         else if (a == "--det") o.det = value();
+        else if (a == "--detector") {
+            o.detector = value();
+            if (o.detector != "hog")
+                die("--detector: unknown detector '" + o.detector + "'; available: hog");
+        }
+        else if (a == "--detector-width") {
+            o.detector_width = (int)parse_u64(a, value(), GENTRACK_IMAGE_LIMIT);
+            if (o.detector_width > 0 && o.detector_width < 64)
+                die("--detector-width must be 0 or at least 64 (the detector's window is 64x128)");
+        }
+        else if (a == "--save-det") o.save_det = value();
         else if (a == "--video") o.video = value();
         else if (a == "--assoc") {
             const std::string m = value();
@@ -156,8 +183,18 @@ Options parse_args(int argc, char **argv)
         }
         else die("unknown option '" + a + "' (see --help)");
     }
-    if (o.seq.empty())
-        die("--seq DIR is required (see --help)");
+    if (!o.seq.empty() && !o.input.empty())
+        die("--seq and --input exclude each other: track a sequence folder or a video file");
+    if (o.seq.empty() && o.input.empty())
+        die("--seq DIR or --input VIDEO is required (see --help)");
+    if (!o.det.empty() && !o.detector.empty())
+        die("--det and --detector exclude each other: read detections from a file or detect them");
+    if (!o.input.empty() && o.det.empty() && o.detector.empty())
+        die("--input " + o.input + " needs detections: --det FILE (MOTChallenge det.txt) or --detector hog");
+    if (!o.save_det.empty() && o.detector.empty())
+        die("--save-det needs --detector (it writes the detector's detections)");
+    if (!o.save_det.empty() && !o.out.empty() && fs::path(o.save_det) == fs::path(o.out))
+        die("--save-det and --out name the same file '" + o.out + "'");
     if (o.out.empty() && !o.print_config)
         die("--out FILE is required (see --help)");
     return o;
@@ -226,6 +263,147 @@ int describe_cb(void *user, const gentrack_rect *boxes, uint32_t n, float *out)
     a->boxes += n;
     return 0;
 }
+
+// OpenCV's HOG people detector (Dalal and Triggs: HOG features, the linear
+// SVM of cv::HOGDescriptor::getDefaultPeopleDetector(), a 64x128 window) for
+// inputs that come without detections.
+struct PeopleDetector {
+    // detectMultiScale: SVM margin threshold, window stride, padding, scale step
+    // and the number of overlapping windows grouped into one detection
+    static constexpr double kHitThreshold = 0.0, kScale = 1.05, kGroupThreshold = 2.0;
+    static constexpr int kStride = 8, kPadding = 16;
+    cv::HOGDescriptor hog;
+    int max_width;            // frames wider than this are scaled down first (0: never)
+    double seconds = 0.0;
+    uint64_t found = 0;
+    double weight_min = INFINITY, weight_max = -INFINITY;
+    explicit PeopleDetector(int width) : max_width(width)
+    {
+        hog.setSVMDetector(cv::HOGDescriptor::getDefaultPeopleDetector());
+    }
+    // The grouped detection's weight (the SVM margin of its best window, about
+    // 0 to 4; 0 is the SVM's decision boundary) as a confidence in (0, 1):
+    // a logistic 1 / (1 + exp(-3 (w - 0.5))). Weight 0.5 gives 0.5, weight 1
+    // gives 0.82 (above the default birth_confidence 0.8, so clear detections
+    // start tracks and weaker ones only continue them), 2 gives 0.99.
+    static float confidence(double weight) { return (float)(1.0 / (1.0 + std::exp(-3.0 * (weight - 0.5)))); }
+    void detect(const cv::Mat &img, std::vector<gentrack_detection> &out)
+    {
+        const auto t0 = Clock::now();
+        out.clear();
+        cv::Mat small = img;
+        double scale = 1.0;
+        if (max_width > 0 && img.cols > max_width) {
+            scale = (double)max_width / img.cols;
+            cv::resize(img, small, cv::Size(), scale, scale, cv::INTER_AREA);
+        }
+        std::vector<cv::Rect> rects;
+        std::vector<double> weights;
+        hog.detectMultiScale(small, rects, weights, kHitThreshold, cv::Size(kStride, kStride),
+                             cv::Size(kPadding, kPadding), kScale, kGroupThreshold, false);
+        for (size_t i = 0; i < rects.size(); i++) {
+            // the window has a margin around the person: keep its central
+            // 80% of width and 80% of height from 7% below its top
+            const cv::Rect &r = rects[i];
+            gentrack_detection d{};
+            d.x = (float)((r.x + 0.1 * r.width) / scale);
+            d.y = (float)((r.y + 0.07 * r.height) / scale);
+            d.w = (float)(0.8 * r.width / scale);
+            d.h = (float)(0.8 * r.height / scale);
+            const double w = i < weights.size() ? weights[i] : 0.0;
+            d.confidence = confidence(w);
+            weight_min = std::min(weight_min, w);
+            weight_max = std::max(weight_max, w);
+            out.push_back(d);
+        }
+        found += out.size();
+        seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+};
+
+// A video file read front to back. The first frame is read when it is opened,
+// so a file OpenCV cannot decode is an error before anything is written.
+struct VideoInput {
+    std::string path;
+    cv::VideoCapture cap;
+    cv::Mat first;      // frame 1, until the first read hands it out
+    int next = 1;       // the frame number the next read returns
+    int count = 0;      // CAP_PROP_FRAME_COUNT, 0 when unknown; an estimate only
+    int length = -1;    // the number of frames, once a read has found the end
+    double fps = 0.0;   // CAP_PROP_FPS as reported
+    explicit VideoInput(const std::string &p) : path(p)
+    {
+        std::error_code ec;
+        if (fs::is_directory(p, ec))
+            fail(p + ": is a directory, expected a video file");
+        if (!fs::exists(p, ec))
+            fail(p + ": no such file");
+        // OpenCV's file backends in its order of priority, as CAP_ANY would
+        // try them, but not gPhoto2: it looks for cameras on USB and leaks
+        // libusb's device list, which the ASan build reports. Every backend
+        // that refuses the file logs why: quiet while they try, one error of
+        // ours instead.
+        namespace lg = cv::utils::logging;
+        const lg::LogLevel level = lg::setLogLevel(lg::LOG_LEVEL_SILENT);
+        bool opened = false;
+        for (const cv::VideoCaptureAPIs api : cv::videoio_registry::getStreamBackends())
+            if (api != cv::CAP_GPHOTO2 && cap.open(p, api) && cap.isOpened()) {
+                opened = true;
+                break;
+            }
+        lg::setLogLevel(level);
+        if (!opened)
+            fail(p + ": cannot open as a video (not a video, or a format this OpenCV build cannot read)");
+        if (!cap.read(first) || first.empty())
+            fail(p + ": no frame could be read (an empty video, or a codec this OpenCV build lacks)");
+        if (first.type() != CV_8UC3) // grey or 4-channel frames: the descriptors want BGR
+            first = to_bgr(first);
+        const double n = cap.get(cv::CAP_PROP_FRAME_COUNT);
+        count = std::isfinite(n) && n >= 1 && n < INT_MAX ? (int)n : 0;
+        fps = cap.get(cv::CAP_PROP_FPS);
+    }
+    static cv::Mat to_bgr(const cv::Mat &m)
+    {
+        cv::Mat out;
+        if (m.channels() == 1)
+            cv::cvtColor(m, out, cv::COLOR_GRAY2BGR);
+        else if (m.channels() == 4)
+            cv::cvtColor(m, out, cv::COLOR_BGRA2BGR);
+        else
+            out = m;
+        if (out.depth() != CV_8U)
+            out.convertTo(out, CV_8U);
+        return out;
+    }
+    // Frame f (f >= next), decoded into img when pixels is set; false past the
+    // end of the video. Frames before f are skipped without decoding.
+    bool read(int f, bool pixels, cv::Mat &img)
+    {
+        if (next == 1) {
+            next = 2;
+            if (f == 1) {
+                img = first;
+                first.release();
+                return true;
+            }
+            first.release();
+        }
+        for (; next < f; next++)
+            if (!cap.grab()) {
+                length = next - 1;
+                return false;
+            }
+        const bool ok = pixels ? cap.read(img) && !img.empty() : cap.grab();
+        if (!ok) {
+            length = f - 1;
+            return false;
+        }
+        next++;
+        if (pixels && img.type() != CV_8UC3)
+            img = to_bgr(img);
+        return true;
+    }
+};
 
 cv::Scalar id_colour(uint32_t id)
 {
@@ -298,19 +476,33 @@ void annotate(cv::Mat &img, const gentrack_result &res, int frame, double ms)
 struct Progress {
     bool enabled;
     Clock::time_point start = Clock::now();
-    int total;
+    int total;            // 0: unknown (a video without a frame count)
+    bool open = false;    // a line is on the terminal without its newline
     void update(int done)
     {
         if (!enabled || (done % 5 != 0 && done != total))
             return;
         const double el = std::chrono::duration<double>(Clock::now() - start).count();
         const double fps = el > 0 ? done / el : 0.0;
+        if (total <= 0 || done > total) { // a video's frame count is an estimate
+            std::fprintf(stderr, "\r%d frames  %.1f fps ", done, fps);
+            open = true;
+            return;
+        }
         const double eta = fps > 0 ? (total - done) / fps : 0.0;
-        const int width = 30, fill = total > 0 ? (int)((double)done / total * width) : width;
+        const int width = 30, fill = (int)((double)done / total * width);
         std::fprintf(stderr, "\r[%.*s%*s] %d/%d frames  %.1f fps  ETA %.0fs ", fill,
                      "##############################", width - fill, "", done, total, fps, eta);
-        if (done == total)
+        open = done != total;
+        if (!open)
             std::fprintf(stderr, "\n");
+    }
+    // After the last frame: ends the line when the run stopped short of total.
+    void finish()
+    {
+        if (open)
+            std::fprintf(stderr, "\n");
+        open = false;
     }
 };
 
@@ -368,7 +560,9 @@ gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t 
     const gentrack_status st = gentrack_config_validate(&cfg);
     if (st == GENTRACK_OK)
         return cfg;
-    const std::string seqinfo = (fs::path(o.seq) / "seqinfo.ini").string();
+    // where the image size and frame rate came from: seqinfo.ini or the video
+    const bool video = !o.input.empty();
+    const std::string seqinfo = video ? o.input : (fs::path(o.seq) / "seqinfo.ini").string();
     const std::string image = std::to_string(cfg.image_width) + "x" + std::to_string(cfg.image_height);
     if (st == GENTRACK_ERR_CFG_GRID_CELL) {
         const uint32_t need = smallest_grid_cell(cfg);
@@ -377,9 +571,10 @@ gentrack_config make_config(const Options &o, const gtk::SeqInfo &seq, uint32_t 
              std::to_string(GENTRACK_GRID_LABEL_LIMIT) + " labels); set grid_cell in a --config file");
     }
     if (st == GENTRACK_ERR_CFG_IMAGE_SIZE)
-        fail(seqinfo + ": image size " + image + ": " + gentrack_strerror(st));
+        fail(seqinfo + (video ? ": frame size " : ": image size ") + image + ": " + gentrack_strerror(st));
     if (st == GENTRACK_ERR_CFG_FRAME_RATE && (o.config.empty() || cfg.frame_rate == (float)seq.frame_rate))
-        fail(seqinfo + ": frameRate " + std::to_string(seq.frame_rate) + ": " + gentrack_strerror(st));
+        fail(seqinfo + (video ? ": frame rate " : ": frameRate ") + std::to_string(seq.frame_rate) + ": " +
+             gentrack_strerror(st));
     fail((o.config.empty() ? std::string("configuration") : o.config) + ": " + gentrack_strerror(st));
 }
 
@@ -419,20 +614,62 @@ gentrack_tracker *make_tracker(const gentrack_config &cfg, const Options &o, std
     return trk;
 }
 
+// True when a and b name the same existing file.
+bool same_file(const std::string &a, const std::string &b)
+{
+    std::error_code ec;
+    return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
 int run(const Options &o)
 {
     const auto io0 = Clock::now();
+    const bool from_video = !o.input.empty();
+    const bool detecting = !o.detector.empty();
+    if (from_video && (same_file(o.input, o.out) || same_file(o.input, o.video) || same_file(o.input, o.save_det)))
+        die("--input " + o.input + " is also an output file; name another --out, --video or --save-det");
+
+    // the source: a sequence folder (seqinfo.ini, img1/) or a video
     const fs::path seqdir(o.seq);
-    const gtk::SeqInfo seq = gtk::read_seqinfo((seqdir / "seqinfo.ini").string());
-    const std::string det_path = o.det.empty() ? (seqdir / "det" / "det.txt").string() : o.det;
-    const gtk::DetFile dets = gtk::read_detections(det_path, seq);
-    for (const auto &w : dets.warnings)
-        std::cerr << "gentrack-demo: warning: " << w << "\n";
-    const auto frames = gtk::by_frame(dets, seq.seq_length);
+    gtk::SeqInfo seq;
+    fs::path imgdir;
+    bool have_images = true;
+    std::unique_ptr<VideoInput> vin;
+    if (from_video) {
+        vin = std::make_unique<VideoInput>(o.input);
+        seq.name = fs::path(o.input).stem().string();
+        seq.width = vin->first.cols;
+        seq.height = vin->first.rows;
+        seq.seq_length = 0; // known once the video ends; no det.txt row is skipped for its frame
+        if (std::isfinite(vin->fps) && vin->fps >= GENTRACK_FRAME_RATE_MIN && vin->fps <= GENTRACK_FRAME_RATE_MAX) {
+            seq.frame_rate = vin->fps;
+        } else {
+            seq.frame_rate = 30.0;
+            if (!o.print_config)
+                std::cerr << "gentrack-demo: warning: " << o.input << ": the video reports a frame rate of " << vin->fps
+                          << " (CAP_PROP_FPS); assuming 30 frames/s (set frame_rate in a --config file if wrong)\n";
+        }
+    } else {
+        seq = gtk::read_seqinfo((seqdir / "seqinfo.ini").string());
+        imgdir = seqdir / seq.im_dir;
+        have_images = fs::is_directory(imgdir);
+        if (detecting && !have_images)
+            fail(imgdir.string() + ": no such folder; --detector " + o.detector + " needs the sequence's images");
+    }
+
+    // detections: a det.txt, or the detector in the frame loop
+    gtk::DetFile dets;
+    if (!detecting) {
+        const std::string det_path = o.det.empty() ? (seqdir / "det" / "det.txt").string() : o.det;
+        dets = gtk::read_detections(det_path, seq);
+        for (const auto &w : dets.warnings)
+            std::cerr << "gentrack-demo: warning: " << w << "\n";
+    }
+    std::unique_ptr<PeopleDetector> detector;
+    if (detecting)
+        detector = std::make_unique<PeopleDetector>(o.detector_width);
     double io_seconds = std::chrono::duration<double>(Clock::now() - io0).count();
 
-    const fs::path imgdir = seqdir / seq.im_dir;
-    const bool have_images = fs::is_directory(imgdir);
     const bool appearance = have_images && !o.no_appearance;
 
     Appearance app;
@@ -453,19 +690,33 @@ int run(const Options &o)
     app.out_len = cfg.descriptor_len;
     if (appearance && gentrack_set_appearance(trk, describe_cb, &app) != GENTRACK_OK)
         die("gentrack_set_appearance failed (descriptor_len is 0?)");
-    if (!o.quiet)
-        std::cerr << "gentrack-demo: " << seq.name << ", " << seq.seq_length << " frames " << seq.width << "x"
-                  << seq.height << ", " << dets.rows.size() << " detections; "
-                  << (appearance ? o.appearance + " appearance from " + imgdir.string()
+    if (!o.quiet) {
+        const std::string length = from_video ? (vin->count > 0 ? std::to_string(vin->count) + " frames " : "")
+                                              : std::to_string(seq.seq_length) + " frames ";
+        const std::string source = from_video ? "the video's frames" : imgdir.string();
+        char rate[32];
+        std::snprintf(rate, sizeof rate, "%g", seq.frame_rate);
+        std::cerr << "gentrack-demo: " << seq.name << (from_video ? " (video), " : ", ") << length << seq.width << "x"
+                  << seq.height << " at " << rate << " frames/s, "
+                  << (detecting ? "people from OpenCV's HOG detector"
+                                : std::to_string(dets.rows.size()) + " detections")
+                  << "; "
+                  << (appearance ? o.appearance + " appearance from " + source
                                  : std::string(have_images ? "motion only (--no-appearance)"
                                                            : "no img1/ folder: running on motion alone"))
                   << "\n";
+    }
 
-    const int first = o.first, last = o.last == 0 ? seq.seq_length : std::min(o.last, seq.seq_length);
+    // a video's length is known once it ends: read until then
+    const int seq_last = from_video ? INT_MAX : seq.seq_length;
+    const int first = o.first, last = o.last == 0 ? seq_last : std::min(o.last, seq_last);
     if (first > last)
         fail("--frames selects no frame of this " + std::to_string(seq.seq_length) + "-frame sequence");
 
     gtk::ResultsWriter writer(o.out);
+    std::unique_ptr<gtk::ResultsWriter> det_writer;
+    if (!o.save_det.empty())
+        det_writer = std::make_unique<gtk::ResultsWriter>(o.save_det);
     cv::VideoWriter video;
     if (!o.video.empty()) {
         const bool avi = fs::path(o.video).extension() == ".avi";
@@ -476,22 +727,43 @@ int run(const Options &o)
             fail("cannot open video writer for '" + o.video + "'");
     }
 
-    Progress progress{!o.quiet && isatty(STDERR_FILENO), Clock::now(), last - first + 1};
+    // frames to process, for the progress bar (a video's count is an estimate)
+    const int known_last = from_video ? (vin->count > 0 ? std::min(last, vin->count) : (o.last ? last : 0)) : last;
+    Progress progress{!o.quiet && isatty(STDERR_FILENO), Clock::now(), known_last >= first ? known_last - first + 1 : 0};
     std::vector<double> step_ms;
     uint32_t live_tracks = 0;
     std::set<uint32_t> ids_born, ids_confirmed, ids_reported;
     uint64_t dropped = 0, rejected = 0, refused = 0;
+    const bool need_pixels = appearance || detecting || video.isOpened() || o.show;
+    size_t cursor = 0; // the first det.txt row not yet handed to the tracker (rows sorted by frame)
+    std::vector<gentrack_detection> fd;
+    bool stopped_early = false; // by ESC or because no detection was left
     cv::Mat img;
     for (int k = 0; k <= last - first; k++) { // no overflow when last = INT_MAX
         const int f = first + k;
-        static const std::vector<gentrack_detection> no_dets;
-        const bool past_dets = (size_t)f > frames.size();
-        const auto &fd = past_dets ? no_dets : frames[(size_t)f - 1];
+        const bool past_dets = !detecting && (dets.rows.empty() || dets.rows.back().frame < f);
         // after the last detection, once every track has ended, the remaining
-        // frames cannot add a result row: stop, unless frames are drawn
-        if (past_dets && live_tracks == 0 && !video.isOpened() && !o.show)
+        // frames cannot add a result row: stop, unless frames are drawn (a
+        // video's first selected frame is read all the same: --frames past its
+        // end is an error, as with a sequence)
+        if (past_dets && live_tracks == 0 && !video.isOpened() && !o.show && !(from_video && k == 0)) {
+            stopped_early = true;
             break;
-        if (appearance || video.isOpened() || o.show) {
+        }
+        if (from_video) {
+            const auto t0 = Clock::now();
+            if (!vin->read(f, need_pixels, img)) {
+                if (f == first)
+                    fail("--frames selects no frame of " + o.input + " (" + std::to_string(vin->length) +
+                         " frames)");
+                break;
+            }
+            if (need_pixels && (img.cols != seq.width || img.rows != seq.height))
+                fail(o.input + ": frame " + std::to_string(f) + " is " + std::to_string(img.cols) + "x" +
+                     std::to_string(img.rows) + ", frame 1 was " + std::to_string(seq.width) + "x" +
+                     std::to_string(seq.height));
+            io_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        } else if (need_pixels) {
             const auto t0 = Clock::now();
             char name[32];
             std::snprintf(name, sizeof name, "%06d", f);
@@ -502,11 +774,23 @@ int run(const Options &o)
             if (!have_images)
                 img = cv::Mat(seq.height, seq.width, CV_8UC3, cv::Scalar(40, 40, 40));
             io_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-            if (appearance) {
-                const auto h0 = Clock::now();
-                app.set_frame(img);
-                app.seconds += std::chrono::duration<double>(Clock::now() - h0).count();
-            }
+        }
+        if (detecting) {
+            detector->detect(img, fd);
+            if (det_writer)
+                for (const auto &d : fd)
+                    det_writer->write_detection(f, d.x, d.y, d.w, d.h, d.confidence);
+        } else {
+            fd.clear();
+            while (cursor < dets.rows.size() && dets.rows[cursor].frame < f)
+                cursor++;
+            for (; cursor < dets.rows.size() && dets.rows[cursor].frame == f; cursor++)
+                fd.push_back(dets.rows[cursor].det);
+        }
+        if (appearance) {
+            const auto h0 = Clock::now();
+            app.set_frame(img);
+            app.seconds += std::chrono::duration<double>(Clock::now() - h0).count();
         }
         gentrack_result res;
         const double hog_before = app.seconds;
@@ -539,16 +823,30 @@ int run(const Options &o)
                 video.write(img);
             if (o.show) {
                 cv::imshow("gentrack-demo", img);
-                if ((cv::waitKey(1) & 0xff) == 27)
+                if ((cv::waitKey(1) & 0xff) == 27) {
+                    stopped_early = true;
                     break;
+                }
             }
             io_seconds += std::chrono::duration<double>(Clock::now() - v0).count();
         }
         progress.update(f - first + 1);
     }
+    progress.finish();
     writer.commit();
+    if (det_writer)
+        det_writer->commit();
     if (video.isOpened())
         video.release();
+    // a det.txt that goes on after the video's last frame (not read to the end: unknown)
+    if (from_video && !detecting && !stopped_early && vin->length >= 0 && !dets.rows.empty() &&
+        dets.rows.back().frame > vin->length) {
+        size_t after = 0;
+        for (const auto &r : dets.rows)
+            after += r.frame > vin->length;
+        std::cerr << "gentrack-demo: warning: " << o.det << ": " << after << " detections in frames after the video's last ("
+                  << vin->length << "), first at line " << dets.rows[dets.rows.size() - after].line << ": not used\n";
+    }
 
     if (!o.quiet) {
         gentrack_diagnostics diag{};
@@ -564,6 +862,13 @@ int run(const Options &o)
                      (unsigned long long)app.boxes, io_seconds, diag.arena_bytes,
                      (unsigned long long)rejected, (unsigned long long)dropped, (unsigned long long)refused,
                      o.out.c_str(), o.video.empty() ? "" : "  video: ", o.video.c_str());
+        if (detector)
+            std::fprintf(stderr, "detector: HOG %.1f s, %.1f ms/frame, %llu people (%.2f per frame), SVM weights %.2f..%.2f%s%s\n",
+                         detector->seconds, step_ms.empty() ? 0.0 : detector->seconds * 1e3 / (double)step_ms.size(),
+                         (unsigned long long)detector->found,
+                         step_ms.empty() ? 0.0 : (double)detector->found / (double)step_ms.size(),
+                         detector->found ? detector->weight_min : 0.0, detector->found ? detector->weight_max : 0.0,
+                         o.save_det.empty() ? "" : " | saved: ", o.save_det.c_str());
     }
     return 0;
 }
