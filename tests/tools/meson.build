@@ -8,6 +8,8 @@ test('e2e', find_program('test_e2e.sh'), args : [meson.project_build_root() / 't
 test('modes-mot17', find_program('test_modes_mot17.sh'), args : [meson.project_build_root() / 'tools'], env : ['GENTRACK_EVAL=' + meson.project_source_root() / 'tools' / 'gentrack-eval'], depends : [gentrack_demo], suite : ['tools', 'scripts'], timeout : 600)
 # hostile inputs to the demo; suite opencv keeps it out of valgrind and in the ASan build
 test('demo-input', find_program('test_demo_input.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'opencv'], timeout : 300)
+# a video file as input (--input, --det, --detector hog); the video is made from a gentrack-sim scene
+test('demo-video', find_program('test_demo_video.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'opencv'], timeout : 300)
 test('compare', find_program('test_compare.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_bench], suite : ['tools', 'scripts'], timeout : 900)
 test('derive', find_program('test_derive.sh'), suite : ['tools', 'scripts'])
 test('bench-peers', find_program('test_bench_peers.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_bench, gentrack_sim], suite : ['tools', 'scripts'], timeout : 600)
