@@ -12,6 +12,7 @@ gentrack_sources = files(
   'prng.c',
   'pso.c',
   'sample.c',
+  'snapshot.c',
   'sort.c',
   'status.c',
   'tracker.c',

@@ -86,6 +86,11 @@ const char *gentrack_strerror(gentrack_status status)
     case GENTRACK_ERR_CFG_IDS: return "config: id_base and id_stride must be at least 1";
     case GENTRACK_ERR_NOT_FOUND: return "no live track has this id";
     case GENTRACK_ERR_FULL: return "max_targets tracks are live, or no track id is left";
+    case GENTRACK_ERR_BAD_IMAGE:
+        return "saved image is truncated, corrupt, from another platform or build, or breaks the invariants";
+    case GENTRACK_ERR_CFG_LAYOUT:
+        return "config: changes a capacity, the image or grid size, the solver side, global vs cluster "
+               "association or the ids, which a live tracker cannot";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";

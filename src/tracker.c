@@ -212,8 +212,11 @@ gentrack_status gentrack_init(gentrack_tracker **out, const gentrack_config *cfg
         return GENTRACK_ERR_MEM_TOO_SMALL;
 
     /* Lay out into a local header first, then copy it to the start of the
-     * arena, so a failure never leaves a half-written tracker behind. */
+     * arena, so a failure never leaves a half-written tracker behind. The
+     * arena starts all zero: its bytes then depend on nothing but the
+     * inputs, so saved images and copies of equal trackers are equal. */
     memset(&tmp, 0, sizeof(tmp));
+    memset(mem, 0, need);
     gentrack_layout_begin(&l, GENTRACK_LAYOUT_PLACE, mem, need);
     tracker_layout(&l, cfg, &tmp);
     if (gentrack_layout_end(&l) != need)

@@ -18,6 +18,7 @@ unit_tests = {
   'association' : files('test_association.c', 'scene.c'),
   'appearance' : files('test_appearance.c'),
   'camera' : files('test_camera.c'),
+  'snapshot' : files('test_snapshot.c', 'scene.c'),
 }
 
 test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]

@@ -110,7 +110,12 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_IDS = 37,         /* id_base or id_stride is 0 */
     GENTRACK_ERR_NOT_FOUND = 38,       /* no live track has this id */
     GENTRACK_ERR_FULL = 39,            /* max_targets tracks live, or no track id is left */
-    GENTRACK_STATUS_COUNT_ = 40         /* not a status: number of codes */
+    GENTRACK_ERR_BAD_IMAGE = 40,       /* a saved image that is truncated, corrupt (checksum), from another
+                                          platform or build, or describes an impossible tracker */
+    GENTRACK_ERR_CFG_LAYOUT = 41,      /* gentrack_set_config: the new config changes a capacity, the image
+                                          or grid size, the solver side, global vs cluster association,
+                                          or the id lattice */
+    GENTRACK_STATUS_COUNT_ = 42         /* not a status: number of codes */
 } gentrack_status;
 
 /* A short English sentence for a status; never NULL (unknown codes get a
@@ -735,6 +740,53 @@ GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_remove_track(gentrack_t
  */
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_add_track(gentrack_tracker *trk,
                                                                    const gentrack_detection *box, uint32_t *id);
+
+/* ---- state: save, restore, copy, live configuration (0.2) ---------------------- */
+
+/* Bytes gentrack_save() writes for this tracker (0 for NULL or a damaged
+ * one): about its arena size (the arena less its header, plus the
+ * configuration and a small head). Constant time. */
+GENTRACK_API size_t gentrack_save_size(const gentrack_tracker *trk);
+
+/*
+ * Writes the whole tracker (configuration, tracks, particles, PRNG, time)
+ * into buf as an image that holds no pointer: it restores into any arena at
+ * any address. The image is versioned and checksummed; it restores on the
+ * same platform and build (word size, byte order, guard setting), which it
+ * records. The callbacks are not saved. *written (may be NULL) gets the
+ * size. GENTRACK_ERR_MEM_TOO_SMALL when cap < gentrack_save_size(),
+ * GENTRACK_ERR_CORRUPT for a damaged tracker. Linear in the arena size.
+ */
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_save(const gentrack_tracker *trk, void *buf, size_t cap,
+                                                              size_t *written);
+
+/*
+ * Restores an image into mem (GENTRACK_ARENA_ALIGN-aligned, at least
+ * gentrack_mem_size() of the image's configuration: the saved tracker's
+ * arena size): the tracker then steps on exactly as the saved one would
+ * have. GENTRACK_ERR_BAD_IMAGE for a truncated, corrupt or foreign image
+ * (another platform, build or image format) or one whose tracks break the
+ * invariants (ids not ascending, ...); the init errors for mem. Install the
+ * callbacks again. Linear in the image size.
+ */
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_restore(gentrack_tracker **trk, const void *image,
+                                                                 size_t size, void *mem, size_t mem_size);
+
+/* A copy of src in another arena (mem may not be src's), callbacks
+ * included: both then step on identically. The init errors for mem. */
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_copy(gentrack_tracker **dst, const gentrack_tracker *src,
+                                                              void *mem, size_t mem_size);
+
+/*
+ * Changes a live tracker's configuration without losing its tracks: every
+ * weight, threshold, duration, mode within the cluster modes, and the
+ * frame rate. The capacities, image size, grid cell, solver side, global
+ * against cluster association and id_base / id_stride decide the arena's
+ * layout or its ids and may not change: GENTRACK_ERR_CFG_LAYOUT. An invalid
+ * config gets its validation code. seed takes effect at the next reset.
+ * Constant time but for the validation.
+ */
+GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_set_config(gentrack_tracker *trk, const gentrack_config *cfg);
 
 #ifdef __cplusplus
 }
