@@ -264,7 +264,7 @@ static void test_version(void **state)
     /* the header, the library and meson.build agree on the version */
     assert_string_equal(gentrack_version(), GENTRACK_EXPECTED_VERSION);
     assert_int_equal(gentrack_version_number(), GENTRACK_VERSION_NUMBER);
-    assert_int_equal(GENTRACK_VERSION_NUMBER, 0x000100);
+    assert_int_equal(GENTRACK_VERSION_NUMBER, 0x000200);
 }
 
 int main(void)

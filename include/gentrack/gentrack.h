@@ -46,7 +46,7 @@ extern "C" {
 /* ---- version ----------------------------------------------------------- */
 
 #define GENTRACK_VERSION_MAJOR 0
-#define GENTRACK_VERSION_MINOR 1
+#define GENTRACK_VERSION_MINOR 2
 #define GENTRACK_VERSION_PATCH 0
 /* One integer for comparisons: 0xMMmmpp. */
 #define GENTRACK_VERSION_NUMBER \
