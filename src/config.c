@@ -96,6 +96,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->match_across_classes = 0;
     cfg->id_base = 1;
     cfg->id_stride = 1;
+    cfg->group_min_tracks = 2;
     cfg->seed = 0x9e3779b97f4a7c15ull;
 }
 

@@ -9,6 +9,7 @@ gentrack_sources = files(
   'detections.c',
   'geometry.c',
   'grid.c',
+  'groups.c',
   'prng.c',
   'pso.c',
   'sample.c',

@@ -21,7 +21,7 @@ static float centre_dist(float du, float dv)
 /* Keeps the GENTRACK_MAX_NEIGHBOURS nearest candidates in best[]/nei[],
  * sorted by (distance, index): the same list whatever order the candidates
  * come in. */
-static void keep_nearest(float *best, uint32_t *nei, uint32_t *n, float d, uint32_t j)
+static void keep_nearest(float *best, uint16_t *nei, uint32_t *n, float d, uint32_t j)
 {
     uint32_t k;
     if (*n == GENTRACK_MAX_NEIGHBOURS &&
@@ -34,13 +34,13 @@ static void keep_nearest(float *best, uint32_t *nei, uint32_t *n, float d, uint3
         k--;
     }
     best[k] = d;
-    nei[k] = j;
+    nei[k] = (uint16_t)j;
 }
 
 /* Candidates of track i on one side of it in the u order (step +1 or -1
  * from rank r): the scan stops at the first track whose |du| alone reaches
  * eps, since the centre distance is at least |du|. */
-static void scan_side(const gentrack_tracks *tr, uint32_t r, int step, float eps, float *best, uint32_t *nei,
+static void scan_side(const gentrack_tracks *tr, uint32_t r, int step, float eps, float *best, uint16_t *nei,
                       uint32_t *n)
 {
     const uint32_t i = tr->by_u[r];
@@ -163,7 +163,7 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
     const gentrack_tracks *tr = c->tr;
     const gentrack_config *cfg = c->cfg;
     const uint32_t n = tr->n_nei[t];
-    const uint32_t *nei = &tr->nei[t * GENTRACK_MAX_NEIGHBOURS];
+    const uint16_t *nei = &tr->nei[t * GENTRACK_MAX_NEIGHBOURS];
     const float mu = tr->box[t].u, mv = tr->box[t].v;
     /* min(d, bound) / bound as min(d / bound, 1), with the reciprocal taken
      * once per track. |V_s^max| = 0 makes every velocity term 1: a zero

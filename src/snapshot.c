@@ -31,7 +31,7 @@ typedef struct image_state {
     gentrack_lanes rng;
     uint32_t next_id, frames, last_frame, last_clock_ms, has_clock, n_tracks;
     float steps;
-    uint32_t reserved;
+    uint32_t next_group_id, n_groups;
 } image_state;
 
 /* Where the first sub-object after the tracker header starts: the layout
@@ -104,6 +104,8 @@ gentrack_status gentrack_save(const gentrack_tracker *trk, void *buf, size_t cap
     st.has_clock = trk->has_clock;
     st.n_tracks = trk->tracks.n;
     st.steps = trk->steps;
+    st.next_group_id = trk->groups.next_id;
+    st.n_groups = trk->groups.n_prev;
     memcpy(out + sizeof(head), &trk->cfg, sizeof(gentrack_config));
     memcpy(out + sizeof(head) + sizeof(gentrack_config), &st, sizeof(st));
     memcpy(out + sizeof(head) + sizeof(gentrack_config) + sizeof(st), (const uint8_t *)trk + payload_offset(),
@@ -154,6 +156,8 @@ static void transplant(gentrack_tracker *dst, const image_state *st, const uint8
     dst->has_clock = st->has_clock ? 1u : 0u;
     dst->steps = st->steps;
     dst->tracks.n = st->n_tracks;
+    dst->groups.next_id = st->next_group_id;
+    dst->groups.n_prev = st->n_groups;
 }
 
 gentrack_status gentrack_restore(gentrack_tracker **out, const void *image, size_t size, void *mem, size_t mem_size)
@@ -177,7 +181,8 @@ gentrack_status gentrack_restore(gentrack_tracker **out, const void *image, size
     memcpy(&cfg, in + sizeof(head), sizeof(cfg));
     memcpy(&st, in + sizeof(head) + sizeof(cfg), sizeof(st));
     if (gentrack_config_validate(&cfg) != GENTRACK_OK || gentrack_mem_size(&cfg) != head.arena_size ||
-        st.n_tracks > cfg.max_targets || !(st.steps > 0.0f))
+        st.n_tracks > cfg.max_targets || !(st.steps > 0.0f) || st.n_groups > cfg.max_targets ||
+        (cfg.assoc_mode == GENTRACK_ASSOC_GLOBAL && st.n_groups != 0))
         return GENTRACK_ERR_BAD_IMAGE;
     s = gentrack_init(&trk, &cfg, mem, mem_size);
     if (s != GENTRACK_OK)
@@ -218,6 +223,8 @@ gentrack_status gentrack_copy(gentrack_tracker **out, const gentrack_tracker *sr
     st.has_clock = src->has_clock;
     st.n_tracks = src->tracks.n;
     st.steps = src->steps;
+    st.next_group_id = src->groups.next_id;
+    st.n_groups = src->groups.n_prev;
     transplant(trk, &st, (const uint8_t *)src + payload_offset(), src->arena_size - payload_offset());
     trk->describe = src->describe;
     trk->describe_user = src->describe_user;

@@ -32,6 +32,7 @@ typedef struct gentrack_tracks {
     uint8_t *kind;              /* gentrack_track_kind */
     uint8_t *confirmed;
     uint32_t *cluster;
+    uint32_t *group;            /* the track's group id (0: none), kept across frames */
     /* history ring for velocity regression: H boxes per track */
     gentrack_box *hist;
     uint32_t *hist_len;         /* entries in use (<= H) */
@@ -43,7 +44,7 @@ typedef struct gentrack_tracks {
     float *ref_desc;
     uint8_t *has_ref;
     /* neighbours (indices into the live tracks), found once per frame */
-    uint32_t *nei;              /* GENTRACK_MAX_NEIGHBOURS per track */
+    uint16_t *nei;              /* GENTRACK_MAX_NEIGHBOURS per track (indices < GENTRACK_MAX_TARGETS_LIMIT) */
     uint8_t *n_nei;
     uint32_t *by_u;             /* scratch of the search: tracks ordered by centre u */
     float *key_u;               /* scratch of the search: the sort key per track */

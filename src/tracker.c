@@ -27,7 +27,10 @@ typedef char bound_groups[GENTRACK_CLUSTER_GROUPS(1u) == 256u && GENTRACK_CLUSTE
  * recovered, confirmed and removed, and each birth adds born (+ confirmed). */
 static uint32_t event_capacity(const gentrack_config *cfg)
 {
-    return 5u * cfg->max_targets;
+    /* a track that was live emits at most two (recovered and confirmed, or
+     * lost and removed), a birth two (born, confirmed), and births fill at
+     * most the slots the removals and the survivors leave: 4 T */
+    return 4u * cfg->max_targets;
 }
 
 /*
@@ -72,6 +75,7 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     tr->kind = GENTRACK_TAKE(l, uint8_t, T);
     tr->confirmed = GENTRACK_TAKE(l, uint8_t, T);
     tr->cluster = GENTRACK_TAKE(l, uint32_t, T);
+    tr->group = GENTRACK_TAKE(l, uint32_t, T);
     tr->hist = GENTRACK_TAKE(l, gentrack_box, T * H);
     tr->hist_len = GENTRACK_TAKE(l, uint32_t, T);
     tr->hist_head = GENTRACK_TAKE(l, uint32_t, T);
@@ -79,7 +83,7 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     tr->gbest_fit = GENTRACK_TAKE(l, float, T);
     tr->ref_desc = A ? GENTRACK_TAKE(l, float, T * A) : NULL;
     tr->has_ref = GENTRACK_TAKE(l, uint8_t, T);
-    tr->nei = GENTRACK_TAKE(l, uint32_t, T * GENTRACK_MAX_NEIGHBOURS);
+    tr->nei = GENTRACK_TAKE(l, uint16_t, T * GENTRACK_MAX_NEIGHBOURS);
     tr->n_nei = GENTRACK_TAKE(l, uint8_t, T);
     tr->by_u = GENTRACK_TAKE(l, uint32_t, T);
     tr->key_u = GENTRACK_TAKE(l, float, T);
@@ -155,6 +159,19 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
     cl->by_x = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
     cl->coord = global ? NULL : GENTRACK_TAKE(l, float, T > D ? T : D);
     cl->out = global ? NULL : GENTRACK_TAKE(l, gentrack_cluster, T);
+    /* groups: each kept per cluster (<= T) or per previous group (<= T) */
+    trk->groups.prev = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    trk->groups.kept = global ? NULL : GENTRACK_TAKE(l, uint8_t, T);
+    trk->groups.fate = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    trk->groups.keys = global ? NULL : GENTRACK_TAKE(l, uint64_t, T);
+    trk->groups.count = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    trk->groups.best = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    trk->groups.best_n = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    trk->groups.gid = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
+    /* formed + split <= groups <= T / 2, merged + dissolved <= previous
+     * groups <= T / 2, joined and left <= one each per track: 3 T */
+    trk->group_event_cap = global ? 0u : (uint32_t)(3u * T);
+    trk->out_group_events = global ? NULL : GENTRACK_TAKE(l, gentrack_group_event, 3u * T);
 
     gentrack_grid_layout(l, &trk->grid, cfg->image_width, cfg->image_height, cfg->grid_cell);
     trk->remove = GENTRACK_TAKE(l, uint8_t, T);
@@ -182,6 +199,8 @@ static void tracker_clear_state(gentrack_tracker *trk)
     trk->tracks.n = 0;
     trk->dets.n = 0;
     trk->next_id = trk->cfg.id_base;
+    trk->groups.next_id = 1;
+    trk->groups.n_prev = 0;
     trk->frames = 0;
     trk->last_frame = 0;
     trk->last_clock_ms = 0;
@@ -742,6 +761,11 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     }
     out->dt_s = trk->steps / cfg->frame_rate;
     write_result(trk, frame, uc.n_events, out);
+    if (cfg->assoc_mode != GENTRACK_ASSOC_GLOBAL) {
+        out->n_group_events = gentrack_groups_update(cfg, &trk->tracks, &trk->clusters, &trk->groups,
+                                                     trk->out_group_events, trk->group_event_cap, &ctr);
+        out->group_events = out->n_group_events > 0 ? trk->out_group_events : NULL;
+    }
     out->n_clusters = n_clusters;
     out->clusters = n_clusters > 0 ? trk->clusters.out : NULL;
     out->counters = ctr;

@@ -10,6 +10,7 @@
 #include "cluster.h"
 #include "gentrack/gentrack.h"
 #include "grid.h"
+#include "groups.h"
 #include "prng.h"
 #include "state.h"
 
@@ -39,6 +40,9 @@ struct gentrack_tracker {
     gentrack_assoc_scratch assoc;
     gentrack_clusters clusters;
     gentrack_grid grid;         /* eq.11 occupancy grid and labels */
+    gentrack_groups groups;     /* groups across frames (cluster modes) */
+    gentrack_group_event *out_group_events; /* group_event_cap (cluster modes) */
+    uint32_t group_event_cap;
     uint32_t *det_heap;         /* max_detections: top-confidence selection */
     uint8_t *remove;            /* max_targets */
     gentrack_rect *boxes;       /* max_targets * particles boxes for the callback (A > 0) */

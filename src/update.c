@@ -14,8 +14,8 @@ static void emit(gentrack_update_ctx *c, uint32_t t, gentrack_event_kind kind, u
     if (c->n_events < c->event_cap) {
         gentrack_event *e = &c->events[c->n_events];
         e->id = c->tr->id[t];
-        e->kind = (uint32_t)kind;
-        e->reason = reason;
+        e->kind = (uint16_t)kind;
+        e->reason = (uint16_t)reason;
         gentrack_box_to_tlwh(&c->tr->box[t], &e->x, &e->y, &e->w, &e->h);
         c->n_events++;
     } else {
@@ -331,6 +331,7 @@ static uint32_t start_track(gentrack_update_ctx *c, const gentrack_box *b, float
     tr->kind[t] = GENTRACK_TRACK_NEW;
     tr->confirmed[t] = c->cfg->confirm_hits <= 1;
     tr->cluster[t] = 0;
+    tr->group[t] = 0;
     tr->hist_len[t] = 0;
     tr->hist_head[t] = 0;
     gentrack_history_push(tr, t, H, &tr->box[t]);
@@ -383,6 +384,7 @@ static void compact(gentrack_update_ctx *c)
             tr->kind[w] = tr->kind[i];
             tr->confirmed[w] = tr->confirmed[i];
             tr->cluster[w] = tr->cluster[i];
+            tr->group[w] = tr->group[i];
             memcpy(&tr->hist[(size_t)w * H], &tr->hist[(size_t)i * H], (size_t)H * sizeof(gentrack_box));
             tr->hist_len[w] = tr->hist_len[i];
             tr->hist_head[w] = tr->hist_head[i];

@@ -18,6 +18,7 @@ unit_tests = {
   'association' : files('test_association.c', 'scene.c'),
   'appearance' : files('test_appearance.c'),
   'camera' : files('test_camera.c'),
+  'groups' : files('test_groups.c'),
   'snapshot' : files('test_snapshot.c', 'scene.c'),
 }
 

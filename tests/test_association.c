@@ -1228,7 +1228,7 @@ static void sp_validate(const stepper *sp)
     for (i = 0; i < r->n_clusters; i++) {
         const gentrack_cluster *c = &r->clusters[i];
         assert_int_equal(c->id, i + 1u);
-        assert_true(c->n_tracks >= 1 && c->n_tracks <= K);
+        assert_true(c->n_tracks <= K); /* its tracks still live after the update (0: all removed) */
         assert_true(c->n_detections <= K);
         assert_true(c->split <= 1);
         if (r->counters.clusters_split == 0)
@@ -1237,7 +1237,7 @@ static void sp_validate(const stepper *sp)
         sum += c->n_tracks;
         sum_det += c->n_detections;
     }
-    assert_int_equal(sum, T0);
+    assert_true(sum <= T0);
     assert_true(r->counters.largest_cluster <= T0);
     if (r->counters.clusters_split == 0 && T0 > 0)
         assert_true(r->counters.largest_cluster <= K);
@@ -1262,23 +1262,24 @@ static void sp_validate(const stepper *sp)
         {
             const gentrack_cluster *c = &r->clusters[o->cluster_id - 1u];
             const uint32_t id = o->cluster_id;
-            /* the cluster's box holds the track's box before the step */
-            assert_true(p->x >= c->x - BOX_TOL(c->x));
-            assert_true(p->y >= c->y - BOX_TOL(c->y));
-            assert_true(p->x + p->w <= c->x + c->w + BOX_TOL(c->x + c->w));
-            assert_true(p->y + p->h <= c->y + c->h + BOX_TOL(c->y + c->h));
+            /* the cluster's box holds the track's box after the step (the
+             * summaries follow the update: they do not lag a frame) */
+            assert_true(o->x >= c->x - BOX_TOL(c->x));
+            assert_true(o->y >= c->y - BOX_TOL(c->y));
+            assert_true(o->x + o->w <= c->x + c->w + BOX_TOL(c->x + c->w));
+            assert_true(o->y + o->h <= c->y + c->h + BOX_TOL(c->y + c->h));
             count[id]++;
-            ux0[id] = fminf(ux0[id], p->x);
-            uy0[id] = fminf(uy0[id], p->y);
-            ux1[id] = fmaxf(ux1[id], p->x + p->w);
-            uy1[id] = fmaxf(uy1[id], p->y + p->h);
+            ux0[id] = fminf(ux0[id], o->x);
+            uy0[id] = fminf(uy0[id], o->y);
+            ux1[id] = fmaxf(ux1[id], o->x + o->w);
+            uy1[id] = fmaxf(uy1[id], o->y + o->h);
         }
     }
     for (i = 0; i < r->n_clusters; i++) {
         const gentrack_cluster *c = &r->clusters[i];
-        assert_true(count[i + 1u] <= c->n_tracks);
-        if (count[i + 1u] == c->n_tracks) {
-            /* no member was removed: the box is their union */
+        assert_int_equal(count[i + 1u], c->n_tracks);
+        if (c->n_tracks > 0) {
+            /* the box is the union of its live tracks' boxes */
             assert_true(fabsf(ux0[i + 1u] - c->x) <= BOX_TOL(c->x));
             assert_true(fabsf(uy0[i + 1u] - c->y) <= BOX_TOL(c->y));
             assert_true(fabsf(ux1[i + 1u] - (c->x + c->w)) <= BOX_TOL(c->x + c->w));

@@ -140,6 +140,7 @@ static int fx_setup(void **state)
     f->tr.kind = zalloc(FX_T, sizeof(uint8_t));
     f->tr.confirmed = zalloc(FX_T, sizeof(uint8_t));
     f->tr.cluster = zalloc(FX_T, sizeof(uint32_t));
+    f->tr.group = zalloc(FX_T, sizeof(uint32_t));
     f->tr.hist = zalloc((size_t)FX_T * FX_H, sizeof(gentrack_box));
     f->tr.hist_len = zalloc(FX_T, sizeof(uint32_t));
     f->tr.hist_head = zalloc(FX_T, sizeof(uint32_t));
@@ -147,7 +148,7 @@ static int fx_setup(void **state)
     f->tr.gbest_fit = zalloc(FX_T, sizeof(float));
     f->tr.ref_desc = NULL;
     f->tr.has_ref = zalloc(FX_T, sizeof(uint8_t));
-    f->tr.nei = zalloc((size_t)FX_T * GENTRACK_MAX_NEIGHBOURS, sizeof(uint32_t));
+    f->tr.nei = zalloc((size_t)FX_T * GENTRACK_MAX_NEIGHBOURS, sizeof(uint16_t));
     f->tr.n_nei = zalloc(FX_T, sizeof(uint8_t));
     f->tr.by_u = zalloc(FX_T, sizeof(uint32_t));
     f->tr.key_u = zalloc(FX_T, sizeof(float));
@@ -200,6 +201,7 @@ static int fx_teardown(void **state)
     free(f->tr.kind);
     free(f->tr.confirmed);
     free(f->tr.cluster);
+    free(f->tr.group);
     free(f->tr.hist);
     free(f->tr.hist_len);
     free(f->tr.hist_head);
@@ -288,7 +290,7 @@ static void set_neighbours(fixture *f, uint32_t t, const uint32_t *nei, uint32_t
     uint32_t k;
     assert_true(n <= GENTRACK_MAX_NEIGHBOURS);
     for (k = 0; k < n; k++)
-        f->tr.nei[t * GENTRACK_MAX_NEIGHBOURS + k] = nei[k];
+        f->tr.nei[t * GENTRACK_MAX_NEIGHBOURS + k] = (uint16_t)nei[k];
     f->tr.n_nei[t] = (uint8_t)n;
 }
 
@@ -368,7 +370,7 @@ static double diag_ref(const gentrack_box *b) { return sqrt((double)b->w * b->w 
  * normalised by |V_s^max| = |V^max + U_V^max| of the centre components.
  */
 static double social_ref(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t,
-                         const double x[4], const uint32_t *nei, uint32_t n)
+                         const double x[4], const uint16_t *nei, uint32_t n)
 {
     const gentrack_box *me = &tr->box[t];
     const double eps2 = 2.0 * cfg->nei_radius * diag_ref(me);
@@ -1030,7 +1032,7 @@ static void test_fitness_social_hand(void **state)
         nei[0] = 1;
         nei[1] = 2;
         set_neighbours(f, 0, nei, 2);
-        assert_near(gentrack_fitness_social(&c, 0, x), social_ref(&f->cfg, &f->tr, 0, xd, nei, 2), 1e-6);
+        assert_near(gentrack_fitness_social(&c, 0, x), social_ref(&f->cfg, &f->tr, 0, xd, &f->tr.nei[0], 2), 1e-6);
     }
 }
 

@@ -100,6 +100,7 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, reid_radius, "re-identification radius: detection diagonals x (1 + seconds lost)"),
     // identity
     GTK_FIELD(U32, match_across_classes, "1: detections of any class may match a track (0: its own class only)"),
+    GTK_FIELD(U32, group_min_tracks, "clusters of at least this many tracks are groups with stable ids (0: none)"),
     GTK_FIELD(U32, id_base, "first track id (>= 1)"),
     GTK_FIELD(U32, id_stride, "ids go id_base, id_base + id_stride, ... (>= 1; several cameras: base k, stride n)"),
     // entrances: n_entrances comes after the entrance keys (each raises it)
@@ -126,11 +127,16 @@ constexpr std::size_t field_size(FieldType t)
 // table entry (or a typo'd offset) fails to compile. struct_size is the one
 // field a file does not set (gentrack_config_default does).
 static_assert(offsetof(gentrack_config, struct_size) == 0, "struct_size comes first");
+constexpr bool is_unlisted(std::size_t offset)
+{
+    return offset < sizeof(uint32_t) ||
+           (offset >= offsetof(gentrack_config, reserved_) && offset < offsetof(gentrack_config, reserved_) + 4);
+}
 constexpr bool table_covers_config()
 {
-    std::size_t total = sizeof(uint32_t); // struct_size
+    std::size_t total = 2 * sizeof(uint32_t); // struct_size, reserved_
     for (const ConfigField &a : kFields) {
-        if (a.offset < sizeof(uint32_t) || a.offset + field_size(a.type) > sizeof(gentrack_config))
+        if (is_unlisted(a.offset) || a.offset + field_size(a.type) > sizeof(gentrack_config))
             return false;
         for (const ConfigField &b : kFields)
             if (&a != &b && a.offset < b.offset + field_size(b.type) && b.offset < a.offset + field_size(a.type))
@@ -382,6 +388,7 @@ void apply_config_file(const std::string &path, gentrack_config &cfg, bool valid
     const std::vector<std::string> lines = read_text_lines(path);
     gentrack_config next = cfg;
     next.struct_size = sizeof(gentrack_config); // this tool's header: files do not carry it
+    next.reserved_ = 0;
     for (std::size_t i = 0; i < lines.size(); i++) {
         const std::string prefix = path + ":" + std::to_string(i + 1) + ": ";
         const std::string_view text = trim(lines[i]);

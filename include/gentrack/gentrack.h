@@ -286,11 +286,14 @@ typedef struct gentrack_config {
                                    last matched to, so one tracker follows people and carts apart;
                                    1: class_id is carried, not used for matching */
     uint32_t id_base;           /* the first track id (>= 1) */
+    uint32_t group_min_tracks;  /* clusters of at least this many tracks are groups with ids stable across
+                                   frames and events (cluster modes; 0: no groups) */
     uint32_t id_stride;         /* ids go id_base, id_base + id_stride, ... (>= 1): trackers for several
                                    cameras with bases 1..n and stride n never share an id. When the next
                                    id would pass 2^32 - 1, births stop (counters.ids_exhausted): ids
                                    are never reused */
 
+    uint32_t reserved_;         /* 0 (gentrack_config_default); keeps seed 8-byte aligned */
     uint32_t n_entrances;       /* entrance areas in use (<= GENTRACK_MAX_ENTRANCES) */
     gentrack_rect entrances[GENTRACK_MAX_ENTRANCES];
 
@@ -358,8 +361,8 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
 /* header, tracks, particles, detections, solver, grid, outputs */
 #define GENTRACK_SZ_COMMON_(T, D, S, H, A, W, HI, C, K)                                                      \
     (GENTRACK_SZ_OBJ_(GENTRACK_HEADER_BOUND)                                                                 \
-     + 15u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + 5u * GENTRACK_SZ_OBJ_(16u * (size_t)(T))                   \
-     + 5u * GENTRACK_SZ_OBJ_(T) + GENTRACK_SZ_OBJ_(16u * (size_t)(T) * (H)) + GENTRACK_SZ_OBJ_(32u * (size_t)(T)) \
+     + 16u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + 5u * GENTRACK_SZ_OBJ_(16u * (size_t)(T))                   \
+     + 5u * GENTRACK_SZ_OBJ_(T) + GENTRACK_SZ_OBJ_(16u * (size_t)(T) * (H)) + GENTRACK_SZ_OBJ_(16u * (size_t)(T)) \
      + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (A)) : 0u)                                                 \
      + 4u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S))                                                         \
      + 13u * GENTRACK_SZ_OBJ_(4u * (size_t)(S) * ((A) ? (size_t)(T) : 1u))                                   \
@@ -374,7 +377,7 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
      + GENTRACK_SZ_OBJ_(2u * (GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(W, C), 2u)                                   \
                               * GENTRACK_SZ_DIV_(GENTRACK_SZ_DIV_(HI, C), 2u) + 1u))                         \
      + GENTRACK_SZ_OBJ_((size_t)(T) * sizeof(gentrack_track))                                                \
-     + GENTRACK_SZ_OBJ_(5u * (size_t)(T) * sizeof(gentrack_event)))
+     + GENTRACK_SZ_OBJ_(4u * (size_t)(T) * sizeof(gentrack_event)))
 /* sparse pairs, their solver rows, the cluster tables */
 #define GENTRACK_SZ_CLUSTER_(T, D, K)                                                                         \
     (GENTRACK_SZ_OBJ_(8u * (size_t)(T) * (K)) + 3u * GENTRACK_SZ_OBJ_(4u * ((size_t)(T) + 1u))               \
@@ -383,7 +386,9 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
      + GENTRACK_SZ_OBJ_(8u * (size_t)(T))                                                                    \
      + GENTRACK_SZ_OBJ_(16u * (size_t)(T)) + GENTRACK_SZ_OBJ_(T)                                            \
      + 2u * GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_MAX_(2u * (size_t)(T), 256u))                                  \
-     + GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_MAX_(T, D)) + GENTRACK_SZ_OBJ_((size_t)(T) * sizeof(gentrack_cluster)))
+     + GENTRACK_SZ_OBJ_(4u * GENTRACK_SZ_MAX_(T, D)) + GENTRACK_SZ_OBJ_((size_t)(T) * sizeof(gentrack_cluster)) \
+     + 6u * GENTRACK_SZ_OBJ_(4u * (size_t)(T)) + GENTRACK_SZ_OBJ_(T) + GENTRACK_SZ_OBJ_(8u * (size_t)(T))      \
+     + GENTRACK_SZ_OBJ_(3u * (size_t)(T) * sizeof(gentrack_group_event)))
 
 /* The tracker. Opaque: it lives inside the caller's arena. */
 typedef struct gentrack_tracker gentrack_tracker;
@@ -527,8 +532,8 @@ typedef enum gentrack_removal_reason {
 
 typedef struct gentrack_event {
     uint32_t id;
-    uint32_t kind;              /* gentrack_event_kind */
-    uint32_t reason;            /* gentrack_removal_reason (REMOVED events; 0 otherwise) */
+    uint16_t kind;              /* gentrack_event_kind */
+    uint16_t reason;            /* gentrack_removal_reason (REMOVED events; 0 otherwise) */
     float x, y, w, h;           /* the track's box at the event, top-left form; for REMOVED its last box */
 } gentrack_event;
 
@@ -569,7 +574,27 @@ typedef struct gentrack_cluster {
     uint32_t n_detections;          /* detections kept in it after shared-detection handling */
     float x, y, w, h;               /* bounding box of the member tracks' boxes */
     uint32_t split;                 /* 1 when it is a part of an oversized cluster that was split */
+    uint32_t group_id;              /* its group, stable across frames (0: fewer than group_min_tracks
+                                       tracks); see gentrack_group_event */
 } gentrack_cluster;
+
+/* What happened to a group this step (cluster modes; a group is a cluster
+ * of at least group_min_tracks tracks, its id stable across frames). */
+typedef enum gentrack_group_event_kind {
+    GENTRACK_GROUP_FORMED = 0,      /* a new group, none of whose tracks was in a group that continues */
+    GENTRACK_GROUP_JOINED = 1,      /* track_id entered the group */
+    GENTRACK_GROUP_LEFT = 2,        /* track_id left the group (it goes on without it) */
+    GENTRACK_GROUP_SPLIT = 3,       /* a new group split off other_group (which goes on) */
+    GENTRACK_GROUP_MERGED = 4,      /* the group merged into other_group and ends */
+    GENTRACK_GROUP_DISSOLVED = 5    /* the group ends: its tracks are alone, gone or in no group */
+} gentrack_group_event_kind;
+
+typedef struct gentrack_group_event {
+    uint32_t group_id;
+    uint32_t kind;                  /* gentrack_group_event_kind */
+    uint32_t other_group;           /* SPLIT: the group it split from; MERGED: the group it merged into */
+    uint32_t track_id;              /* JOINED, LEFT: the track */
+} gentrack_group_event;
 
 /* The result of one step. Arrays live in the tracker's arena and stay valid
  * until the next gentrack_step or gentrack_reset. */
@@ -594,7 +619,9 @@ typedef struct gentrack_result {
     uint32_t n_events;
     const gentrack_event *events;
     uint32_t n_clusters;            /* 0 in global mode */
-    const gentrack_cluster *clusters;
+    const gentrack_cluster *clusters; /* their boxes and track counts after this step's update */
+    uint32_t n_group_events;        /* 0 in global mode */
+    const gentrack_group_event *group_events;
     gentrack_counters counters;
     /* ticks of the clock set by gentrack_set_clock spent in each stage of
      * this step (all 0 without a clock); they add up to the whole step but
