@@ -13,12 +13,18 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Guards follow assertions unless the build forces them on or off. */
-#if !defined(GENTRACK_GUARDS) && !defined(NDEBUG) && !defined(GENTRACK_NO_GUARDS)
+/* Guards follow assertions unless the build forces them on or off:
+ * -DGENTRACK_GUARDS=1 on, -DGENTRACK_GUARDS=0 or -DGENTRACK_NO_GUARDS off
+ * (0.1 tested the name with #ifdef, so =0 turned them on). */
+#if !defined(GENTRACK_GUARDS)
+#if !defined(NDEBUG) && !defined(GENTRACK_NO_GUARDS)
 #define GENTRACK_GUARDS 1
+#else
+#define GENTRACK_GUARDS 0
+#endif
 #endif
 
-#ifdef GENTRACK_GUARDS
+#if GENTRACK_GUARDS
 #define GENTRACK_GUARD_BYTES 16u
 #else
 #define GENTRACK_GUARD_BYTES 0u

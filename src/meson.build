@@ -38,6 +38,15 @@ if not get_option('status_strings')
   gentrack_c_args += '-DGENTRACK_NO_STATUS_STRINGS=1'
 endif
 
+# Bare-metal targets have no shared libraries (and want no -fPIC).
+lib_kind = host_machine.system() == 'none' ? 'static' : get_option('default_library')
+# A Windows DLL exports the API (GENTRACK_SHARED_BUILD) and its users import
+# it (GENTRACK_DLL, passed on by gentrack_dep and pkg-config).
+windows_dll = host_machine.system() == 'windows' and lib_kind != 'static'
+if windows_dll
+  gentrack_c_args += '-DGENTRACK_SHARED_BUILD=1'
+endif
+
 install_headers('../include/gentrack/gentrack.h', subdir : 'gentrack')
 
 # Internal objects are compiled once and shared by the libraries and by the
@@ -47,11 +56,9 @@ gentrack_internal = static_library('gentrack_internal', gentrack_sources,
   c_args : gentrack_c_args,
   dependencies : m_dep,
   gnu_symbol_visibility : 'hidden',
-  pic : true,
+  pic : host_machine.system() != 'none',
   install : false)
 
-# Bare-metal targets have no shared libraries.
-lib_kind = host_machine.system() == 'none' ? 'static' : get_option('default_library')
 gentrack_lib = build_target('gentrack',
   target_type : lib_kind == 'both' ? 'both_libraries' : lib_kind + '_library',
   objects : gentrack_internal.extract_all_objects(recursive : true),
@@ -64,6 +71,7 @@ gentrack_lib = build_target('gentrack',
 gentrack_dep = declare_dependency(
   link_with : gentrack_lib,
   include_directories : inc,
+  compile_args : windows_dll ? ['-DGENTRACK_DLL=1'] : [],
   dependencies : m_dep)
 meson.override_dependency('gentrack', gentrack_dep)
 
@@ -77,4 +85,5 @@ pkg = import('pkgconfig')
 pkg.generate(gentrack_lib,
   name : 'gentrack',
   description : 'GenTrack3 online multi-object tracking, no heap',
+  extra_cflags : windows_dll ? ['-DGENTRACK_DLL=1'] : [],
   libraries_private : m_dep)

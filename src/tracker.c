@@ -682,7 +682,7 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
         memset(out, 0, sizeof(*out));
     if (!trk || !out || !f || (f->n_dets > 0 && !f->dets))
         return GENTRACK_ERR_NULL;
-#ifdef GENTRACK_GUARDS
+#if GENTRACK_GUARDS
     /* debug builds verify the whole arena every frame */
     if (gentrack_check(trk) != GENTRACK_OK)
         return GENTRACK_ERR_CORRUPT;

@@ -97,11 +97,15 @@ float gentrack_median(float *x, uint32_t n)
 static void adopt_descriptor(gentrack_update_ctx *c, uint32_t t, uint32_t k, int fresh)
 {
     const uint32_t A = c->desc_len;
-    float *ref = &c->tr->ref_desc[(size_t)t * A];
-    const float *dd = &c->d->desc[(size_t)k * A];
+    float *ref;
+    const float *dd;
     uint32_t a;
+    /* checked before any pointer arithmetic: without appearance both
+     * arrays are NULL, and NULL + 0 is undefined in C */
     if (A == 0 || !c->d->has_desc[k])
         return;
+    ref = &c->tr->ref_desc[(size_t)t * A];
+    dd = &c->d->desc[(size_t)k * A];
     if (fresh || !c->tr->has_ref[t]) {
         memcpy(ref, dd, (size_t)A * sizeof(float));
     } else {

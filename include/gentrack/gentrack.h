@@ -24,8 +24,13 @@
 extern "C" {
 #endif
 
+/* Building the Windows DLL exports (GENTRACK_SHARED_BUILD, set by the
+ * build); using it imports (GENTRACK_DLL, set by the Meson dependency and
+ * pkg-config); a static library needs neither. */
 #if defined(_WIN32) && defined(GENTRACK_SHARED_BUILD)
 #define GENTRACK_API __declspec(dllexport)
+#elif defined(_WIN32) && defined(GENTRACK_DLL)
+#define GENTRACK_API __declspec(dllimport)
 #elif defined(__GNUC__) && (__GNUC__ >= 4)
 #define GENTRACK_API __attribute__((visibility("default")))
 #else
