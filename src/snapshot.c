@@ -128,22 +128,6 @@ static int head_ok(const image_head *h, size_t size)
                                                                   sizeof(image_state);
 }
 
-/* What the restored tracks must satisfy beyond gentrack_check: ids ascending
- * and below the next id, kinds in range, history rings in range. */
-static int tracks_ok(const gentrack_tracker *trk)
-{
-    const gentrack_tracks *tr = &trk->tracks;
-    const uint32_t H = trk->cfg.history_len;
-    uint32_t t;
-    for (t = 0; t < tr->n; t++) {
-        if ((t > 0 && tr->id[t] <= tr->id[t - 1]) || (trk->next_id != 0 && tr->id[t] >= trk->next_id) ||
-            tr->kind[t] > GENTRACK_TRACK_WEAK || tr->hist_len[t] > H || tr->hist_head[t] >= H ||
-            tr->hist_len[t] == 0)
-            return 0;
-    }
-    return 1;
-}
-
 /* Fills a freshly initialised tracker with src's state and bytes. */
 static void transplant(gentrack_tracker *dst, const image_state *st, const uint8_t *payload, size_t n)
 {
@@ -188,7 +172,7 @@ gentrack_status gentrack_restore(gentrack_tracker **out, const void *image, size
     if (s != GENTRACK_OK)
         return s;
     transplant(trk, &st, in + sizeof(head) + sizeof(cfg) + sizeof(st), (size_t)head.payload_size);
-    if (gentrack_check(trk) != GENTRACK_OK || !tracks_ok(trk)) {
+    if (gentrack_check(trk) != GENTRACK_OK) {
         trk->magic = 0; /* not a tracker: every call refuses it */
         return GENTRACK_ERR_BAD_IMAGE;
     }

@@ -267,6 +267,25 @@ const gentrack_config *gentrack_get_config(const gentrack_tracker *trk)
     return trk ? &trk->cfg : NULL;
 }
 
+/* What the tracks must mean, beyond where they are: ids ascending and below
+ * the next id, kinds and flags in range, history rings within the history
+ * length, detection indices and neighbour counts within their capacities.
+ * Linear in the live tracks. */
+static int tracks_ok(const gentrack_tracker *trk)
+{
+    const gentrack_tracks *tr = &trk->tracks;
+    const uint32_t H = trk->cfg.history_len;
+    uint32_t t;
+    for (t = 0; t < tr->n; t++) {
+        if ((t > 0 && tr->id[t] <= tr->id[t - 1]) || (trk->next_id != 0 && tr->id[t] >= trk->next_id) ||
+            tr->kind[t] > GENTRACK_TRACK_WEAK || tr->confirmed[t] > 1 || tr->hist_len[t] > H ||
+            tr->hist_head[t] >= H || tr->det[t] < -1 || (tr->det[t] >= 0 && (uint32_t)tr->det[t] >= trk->dets.cap) ||
+            tr->n_nei[t] > GENTRACK_MAX_NEIGHBOURS)
+            return 0;
+    }
+    return 1;
+}
+
 gentrack_status gentrack_check(const gentrack_tracker *trk)
 {
     gentrack_layout l;
@@ -307,7 +326,7 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
         return GENTRACK_ERR_CORRUPT;
     /* next_id 0 means every id was given (births stop); otherwise it lies
      * on the id_base + k * id_stride lattice */
-    if (trk->tracks.n > trk->tracks.cap || trk->dets.n > trk->dets.cap ||
+    if (trk->tracks.n > trk->tracks.cap || trk->dets.n > trk->dets.cap || !tracks_ok(trk) ||
         (trk->next_id != 0 && (trk->next_id < trk->cfg.id_base ||
                                (trk->next_id - trk->cfg.id_base) % trk->cfg.id_stride != 0)))
         return GENTRACK_ERR_CORRUPT;

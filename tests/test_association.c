@@ -275,6 +275,7 @@ static void gen_scene(gentrack_tracker *st, rng *r, int kind)
         put_track(st, t, b, pr, r_unit(r) < 0.3 ? r_range(r, 0.0, 0.4) : 0.0f, r);
     }
     tr->n = T;
+    st->next_id = T + 1u; /* ids 1..T are taken */
     for (t = 0; t < T && D < 30u; t++) {
         const gentrack_box *p = &tr->pred[t];
         if (r_unit(r) < 0.15)
@@ -340,6 +341,7 @@ static void gen_shared(gentrack_tracker *st, rng *r)
         }
     }
     tr->n = T;
+    st->next_id = T + 1u; /* ids 1..T are taken */
     for (j = 0; j < T && D < 30u; j++) {
         const gentrack_box *b = &tr->pred[j];
         if (r_unit(r) < 0.2)
@@ -390,6 +392,7 @@ static int gen_crowd(gentrack_tracker *st, const scene *sc, uint32_t f, rng *r)
         put_track(st, T++, b, pr, r_unit(r) < 0.2 ? r_range(r, 0.0, 0.3) : 0.0f, r);
     }
     st->tracks.n = T;
+    st->next_id = T + 1u;
     scene_frame(sc, f, dets, &nd, NULL, NULL);
     assert_true(nd <= st->dets.cap);
     for (i = 0; i < nd; i++)
@@ -1722,6 +1725,7 @@ static void test_edge_wholly_outside(void **state)
         put_det(st, 0, mkbox(-5.0f, 240.0f, 40.0f, 100.0f), 0.9f);
         put_det(st, 1, mkbox(321.0f, 240.0f, 40.0f, 100.0f), 0.9f);
         st->tracks.n = 2;
+        st->next_id = 3u;
         st->dets.n = 2;
         scene_cache(st);
         assert_true(pair_valid(0, 0));
@@ -1851,6 +1855,7 @@ static void topn_scene(topn_bench *b, int extra_y)
     put_track_exact(st, 1, mkbox(300.0f, 300.0f, 40.0f, 100.0f), 0.0f); /* X2 */
     put_track_exact(st, 2, mkbox(385.0f, 330.0f, 40.0f, 100.0f), 0.0f); /* Y */
     st->tracks.n = 3;
+    st->next_id = 4u;
     put_det(st, 0, mkbox(340.0f, 245.0f, 40.0f, 100.0f), 1.0f); /* k */
     put_det(st, 1, mkbox(300.0f, 180.0f, 40.0f, 100.0f), 1.0f); /* k1 */
     st->dets.n = 2;
@@ -1971,6 +1976,7 @@ static void test_region_detection_cap(void **state)
         put_det(st, 1u + i, mkbox(330.0f, 60.0f + 120.0f * (float)i, 40.0f, 100.0f), 0.9f);
     }
     st->tracks.n = 5;
+    st->next_id = 6u;
     st->dets.n = 5;
     scene_cache(st);
     for (i = 1; i < 5; i++)

@@ -675,6 +675,46 @@ static void test_remove_and_add(void **state)
     free(mem);
 }
 
+
+/* gentrack_check checks what the tracks mean, not only where they are:
+ * ids out of order, a kind or a history head out of range, a detection
+ * index past its capacity are each CORRUPT, and putting them back is OK. */
+static void test_check_meaning(void **state)
+{
+    gentrack_config c;
+    gentrack_result r;
+    gentrack_detection d[3] = {{50, 50, 40, 100, 0.9f, 0}, {250, 50, 40, 100, 0.9f, 0}, {450, 50, 40, 100, 0.9f, 0}};
+    void *mem;
+    gentrack_tracker *trk;
+    gentrack_tracks *tr;
+    uint32_t keep;
+    (void)state;
+    gentrack_config_default(&c);
+    trk = open_small(&c, &mem);
+    assert_int_equal(gentrack_step(trk, d, 3, 1, &r), GENTRACK_OK);
+    assert_int_equal(gentrack_step(trk, d, 3, 2, &r), GENTRACK_OK);
+    tr = &trk->tracks;
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    keep = tr->id[1];
+    tr->id[1] = tr->id[0];
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    tr->id[1] = 1000; /* at or above the next id */
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    tr->id[1] = keep;
+    tr->kind[2] = 7;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    tr->kind[2] = GENTRACK_TRACK_STRONG;
+    tr->hist_head[0] = c.history_len;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    tr->hist_head[0] = 0;
+    tr->det[0] = (int32_t)c.max_detections;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    tr->det[0] = 0;
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    assert_int_equal(gentrack_step(trk, d, 3, 3, &r), GENTRACK_OK);
+    free(mem);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -694,6 +734,7 @@ int main(void)
         cmocka_unit_test(test_track_history),
         cmocka_unit_test(test_removed_reasons),
         cmocka_unit_test(test_remove_and_add),
+        cmocka_unit_test(test_check_meaning),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

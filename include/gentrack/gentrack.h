@@ -417,9 +417,13 @@ GENTRACK_API const gentrack_config *gentrack_get_config(const gentrack_tracker *
 
 /*
  * Invariant checker (in the spirit of o1heap): verifies the tracker header,
- * that every internal pointer lies inside the arena, and, in builds with
+ * that every internal pointer lies where the layout puts it, what the tracks
+ * mean (ids ascending and below the next id, kinds and flags in range,
+ * history rings within history_len, detection indices and neighbour counts
+ * within their capacities, counts within capacities) and, in builds with
  * guards (GENTRACK_GUARDS, on when assertions are), that no guard byte
  * between sub-objects was overwritten. GENTRACK_OK or GENTRACK_ERR_CORRUPT.
+ * Linear in the live tracks (and the arena's sub-objects).
  */
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_check(const gentrack_tracker *trk);
 
