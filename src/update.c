@@ -37,11 +37,43 @@ float gentrack_recovery_trust(const gentrack_config *cfg, int has_strong_neighbo
     return s > 0.0f ? 1.0f : (s < 0.0f ? -1.0f : 0.0f);
 }
 
+float gentrack_exp_neg(float x)
+{
+    /* exp(x) = 2^k exp(r), k = round(x / ln 2), r = x - k ln 2 in
+     * [-ln2/2, ln2/2] (Cody-Waite: ln 2 in two parts, the first exact in a
+     * product with k), exp(r) by its Taylor polynomial to r^7 (error below
+     * 1e-8 relative), 2^k built from its bits. Every operation is one IEEE
+     * single-precision rounding in a fixed order, so all platforms give the
+     * same float (libm expf differs by an ulp between glibc and newlib). */
+    const float ln2_hi = 0.693145751953125f, ln2_lo = 1.42860676533018e-06f;
+    float t, r, p, scale;
+    int32_t k;
+    uint32_t bits;
+    if (!(x <= 0.0f))
+        return x != x ? 0.0f : 1.0f; /* NaN -> 0, positive -> clamped to exp(0) */
+    if (x < -87.0f)
+        return 0.0f; /* below FLT_MIN: flushed, the same everywhere */
+    t = x * 1.44269504f;
+    k = (int32_t)(t - 0.5f); /* t <= 0: rounds half away from zero */
+    r = (x - (float)k * ln2_hi) - (float)k * ln2_lo;
+    p = 1.0f / 5040.0f;
+    p = p * r + 1.0f / 720.0f;
+    p = p * r + 1.0f / 120.0f;
+    p = p * r + 1.0f / 24.0f;
+    p = p * r + 1.0f / 6.0f;
+    p = p * r + 0.5f;
+    p = p * r + 1.0f;
+    p = p * r + 1.0f;
+    bits = (uint32_t)(k + 127) << 23; /* k in [-126, 0]: a normal power of two */
+    memcpy(&scale, &bits, sizeof scale);
+    return p * scale;
+}
+
 float gentrack_weak_delta(const gentrack_config *cfg, uint32_t l, float f_g, float delta_e)
 {
     const float sigma = cfg->eta * (float)cfg->max_age;
     const float lf = (float)l;
-    const float grow = 1.0f - expf(-(lf * lf) / (2.0f * sigma * sigma));
+    const float grow = 1.0f - gentrack_exp_neg(-(lf * lf) / (2.0f * sigma * sigma));
     return grow * (1.0f - f_g + delta_e);
 }
 

@@ -26,6 +26,10 @@ typedef struct gentrack_update_ctx {
  * neighbours, 1 otherwise (sign(0) = 0). */
 float gentrack_recovery_trust(const gentrack_config *cfg, int has_strong_neighbour, float f_g, float delta_e);
 
+/* exp(x) for x <= 0 without the platform's libm: the same float on every
+ * platform (1 for x >= 0, 0 below -87 and for NaN). Within 2 ulp of exp. */
+float gentrack_exp_neg(float x);
+
 /* Delta_t of eq.7 for l consecutive unmatched frames. */
 float gentrack_weak_delta(const gentrack_config *cfg, uint32_t l, float f_g, float delta_e);
 

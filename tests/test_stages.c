@@ -2707,6 +2707,32 @@ static void test_time_frames(void **state)
 
 #define FX(t) cmocka_unit_test_setup_teardown(t, fx_setup, fx_teardown)
 
+
+/* The libm-free exp of eq.7: within 3 ulp of exp over [-87, 0] (checked in
+ * double), exact at 0, defined at the edges. */
+static void test_exp_neg(void **state)
+{
+    uint64_t rs = 99;
+    double worst = 0.0;
+    int i;
+    (void)state;
+    assert_true(gentrack_exp_neg(0.0f) == 1.0f);
+    assert_true(gentrack_exp_neg(-0.0f) == 1.0f);
+    assert_true(gentrack_exp_neg(3.0f) == 1.0f);
+    assert_true(gentrack_exp_neg(-INFINITY) == 0.0f);
+    assert_true(gentrack_exp_neg(NAN) == 0.0f);
+    assert_true(gentrack_exp_neg(-90.0f) == 0.0f);
+    for (i = 0; i < 200000; i++) {
+        const float x = i < 1000 ? -(float)i * 0.087f : sm_range(&rs, -87.0, 0.0);
+        const double want = exp((double)x), got = gentrack_exp_neg(x);
+        const double ulp = (double)nextafterf((float)want, INFINITY) - (double)(float)want;
+        const double err = fabs(got - want) / ulp;
+        worst = err > worst ? err : worst;
+        assert_true(err <= 3.0);
+    }
+    print_message("gentrack_exp_neg: at most %.2f ulp from exp over [-87, 0]\n", worst);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -2720,6 +2746,7 @@ int main(void)
         cmocka_unit_test(test_pso_constriction),
         cmocka_unit_test(test_fitness_motion),
         cmocka_unit_test(test_cosine),
+        cmocka_unit_test(test_exp_neg),
         FX(test_find_neighbours_hand),
         FX(test_find_neighbours_reference),
         FX(test_find_neighbours_same_as_all_pairs),
