@@ -188,6 +188,16 @@ int ini_handler(void *user, const char *section, const char *name, const char *v
 
 } // namespace
 
+bool parse_number(std::string_view s, double &out)
+{
+    return parse_double(s, out);
+}
+
+bool parse_integer(std::string_view s, long long &out)
+{
+    return parse_integral(s, out);
+}
+
 std::vector<std::string> read_text_lines(const std::string &path)
 {
     std::error_code ec;

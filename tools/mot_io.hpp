@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gentrack/gentrack.h"
@@ -28,6 +29,13 @@ struct ToolError : std::runtime_error {
 // UTF-8 byte order mark. ToolError "path: ..." when it is missing, a
 // directory or unreadable.
 std::vector<std::string> read_text_lines(const std::string &path);
+
+// The number parsers of read_detections, for other line-based files: a
+// complete decimal number ("12", "-3.5e2", "nan", "inf", an optional '+'),
+// locale-independent; and an integer ("12", or integral "12.0", "1.2e1";
+// clamped to +-1e18). false when s is not one.
+bool parse_number(std::string_view s, double &out);
+bool parse_integer(std::string_view s, long long &out);
 
 // ---- seqinfo.ini ------------------------------------------------------------
 
