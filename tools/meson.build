@@ -17,9 +17,9 @@ if not opencv_dep.found() or not inih_dep.found()
 endif
 
 # Shared by the tools and their tests: MOTChallenge files, config files,
-# HoG descriptors, the scene simulator.
+# HoG descriptors, the scene simulator, camera-motion files and estimation.
 tools_common = static_library('gentrack_tools_common',
-  'mot_io.cpp', 'config_file.cpp', 'hog.cpp', 'colour.cpp', 'scene_sim.cpp',
+  'mot_io.cpp', 'config_file.cpp', 'hog.cpp', 'colour.cpp', 'scene_sim.cpp', 'cmc.cpp',
   dependencies : [gentrack_dep, opencv_dep, inih_dep],
   cpp_args : tool_cpp_args,
   override_options : ['cpp_std=c++17', 'warning_level=2'])
