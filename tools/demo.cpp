@@ -1,7 +1,7 @@
 // gentrack-demo: runs the tracker on a MOTChallenge sequence folder or a video
 // file and writes MOTChallenge results, optionally an annotated video. All file
-// I/O, OpenCV, HoG and the people detector live here; the library only sees
-// detections and descriptors.
+// I/O, OpenCV, HoG, the people detector and the camera-motion estimate live
+// here; the library only sees detections, descriptors and camera motions.
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +28,7 @@
 #include <opencv2/videoio.hpp>
 #include <opencv2/videoio/registry.hpp>
 
+#include "cmc.hpp"
 #include "colour.hpp"
 #include "config_file.hpp"
 #include "gentrack/gentrack.h"
@@ -69,6 +70,18 @@ const char *kUsage =
     "                   hog: HoG alone, the paper's descriptor, 72 floats;\n"
     "                   hog-opencv: cv::HOGDescriptor per box (the slow classic, to compare)\n"
     "  --hog KIND       0.1's flag: integral = --appearance hog, opencv = hog-opencv\n"
+    "  --cmc-file FILE  camera motion per frame, previous frame to this one (ego-motion\n"
+    "                   compensation): lines frame,h11,...,h33 (a homography) or\n"
+    "                   frame,a11,...,a23 (an affine), gentrack-sim's cmc.txt and\n"
+    "                   cmc_affine.txt; a frame without a line is still\n"
+    "  --cmc            estimate the camera motion from the images (img1/ or the video):\n"
+    "                   optical flow on the background, a RANSAC fit; a frame where\n"
+    "                   it fails is taken as still (counted in the summary)\n"
+    "  --cmc-model M    what --cmc fits: homography (default), affine, or similarity\n"
+    "                   (rotation, uniform scale and translation: BoT-SORT's)\n"
+    "  --cmc-width W    frames wider than W are scaled down to W for --cmc (default 960;\n"
+    "                   0: never)\n"
+    "  --save-cmc FILE  also write --cmc's estimates as a --cmc-file\n"
     "  --show           show the annotated frames in a window\n"
     "  --print-config   print the effective configuration and exit\n"
     "  --quiet          no progress bar or summary\n"
@@ -85,6 +98,11 @@ struct Options {
     int first = 1, last = 0;  // last 0 = to the end (frame numbers fit an int: --frames checks)
     bool show = false, print_config = false, quiet = false, no_appearance = false;
     std::string appearance = "hog-colour";
+    std::string cmc_file, save_cmc; // --cmc-file, --save-cmc
+    bool cmc = false;               // --cmc: estimate from the images
+    bool have_cmc_model = false, have_cmc_width = false;
+    gtk::CmcEstimator::Model cmc_model = gtk::CmcEstimator::Model::Homography;
+    int cmc_width = 960;            // 0: estimate at full size
 };
 
 // A fatal error. Thrown, never std::exit(): unwinding runs the destructors,
@@ -166,6 +184,27 @@ Options parse_args(int argc, char **argv)
         else if (a == "--config") o.config = value();
         else if (a == "--seed") { o.seed = parse_u64(a, value()); o.have_seed = true; }
         else if (a == "--frames") parse_frames(value(), o);
+        else if (a == "--cmc-file") o.cmc_file = value();
+        else if (a == "--cmc") o.cmc = true;
+        else if (a == "--cmc-model") {
+            const std::string m = value();
+            if (m == "similarity")
+                o.cmc_model = gtk::CmcEstimator::Model::Similarity;
+            else if (m == "affine")
+                o.cmc_model = gtk::CmcEstimator::Model::Affine;
+            else if (m == "homography")
+                o.cmc_model = gtk::CmcEstimator::Model::Homography;
+            else
+                die("--cmc-model: unknown model '" + m + "'; available: similarity, affine, homography");
+            o.have_cmc_model = true;
+        }
+        else if (a == "--cmc-width") {
+            o.cmc_width = (int)parse_u64(a, value(), GENTRACK_IMAGE_LIMIT);
+            if (o.cmc_width > 0 && o.cmc_width < 64)
+                die("--cmc-width must be 0 or at least 64");
+            o.have_cmc_width = true;
+        }
+        else if (a == "--save-cmc") o.save_cmc = value();
         else if (a == "--show") o.show = true;
         else if (a == "--print-config") o.print_config = true;
         else if (a == "--quiet") o.quiet = true;
@@ -195,6 +234,14 @@ Options parse_args(int argc, char **argv)
         die("--save-det needs --detector (it writes the detector's detections)");
     if (!o.save_det.empty() && !o.out.empty() && fs::path(o.save_det) == fs::path(o.out))
         die("--save-det and --out name the same file '" + o.out + "'");
+    if (o.cmc && !o.cmc_file.empty())
+        die("--cmc and --cmc-file exclude each other: estimate the camera motion or read it from a file");
+    if ((o.have_cmc_model || o.have_cmc_width || !o.save_cmc.empty()) && !o.cmc)
+        die(std::string(o.have_cmc_model ? "--cmc-model" : o.have_cmc_width ? "--cmc-width" : "--save-cmc") +
+            " needs --cmc (it is about the estimate from the images)");
+    for (const std::string *other : {&o.out, &o.video, &o.save_det})
+        if (!o.save_cmc.empty() && !other->empty() && fs::path(o.save_cmc) == fs::path(*other))
+            die("--save-cmc and another output name the same file '" + o.save_cmc + "'");
     if (o.out.empty() && !o.print_config)
         die("--out FILE is required (see --help)");
     return o;
@@ -628,6 +675,9 @@ int run(const Options &o)
     const bool detecting = !o.detector.empty();
     if (from_video && (same_file(o.input, o.out) || same_file(o.input, o.video) || same_file(o.input, o.save_det)))
         die("--input " + o.input + " is also an output file; name another --out, --video or --save-det");
+    if (!o.cmc_file.empty() && (same_file(o.cmc_file, o.out) || same_file(o.cmc_file, o.video) ||
+                                same_file(o.cmc_file, o.save_det)))
+        die("--cmc-file " + o.cmc_file + " is also an output file; name another --out, --video or --save-det");
 
     // the source: a sequence folder (seqinfo.ini, img1/) or a video
     const fs::path seqdir(o.seq);
@@ -655,7 +705,37 @@ int run(const Options &o)
         have_images = fs::is_directory(imgdir);
         if (detecting && !have_images)
             fail(imgdir.string() + ": no such folder; --detector " + o.detector + " needs the sequence's images");
+        if (o.cmc && !have_images)
+            fail(imgdir.string() + ": no such folder; --cmc estimates the camera motion from the sequence's images");
     }
+
+    // camera motion: a file, the estimate from the images, or none
+    const float cx = 0.5f * (float)seq.width, cy = 0.5f * (float)seq.height;
+    gtk::CmcFile cmc_file;
+    if (!o.cmc_file.empty()) {
+        cmc_file = gtk::read_cmc_file(o.cmc_file, cx, cy, seq.seq_length);
+        for (const auto &w : cmc_file.warnings)
+            std::cerr << "gentrack-demo: warning: " << w << "\n";
+    } else if (!o.cmc && !from_video && !o.quiet && !o.print_config) {
+        // a gentrack-sim folder of a moving camera: say how to use its motion
+        // (never picked up on its own: results must not depend on a stray file)
+        const fs::path sim_cmc = seqdir / "cmc.txt";
+        std::error_code ec;
+        if (fs::is_regular_file(sim_cmc, ec)) {
+            try {
+                if (gtk::read_cmc_file(sim_cmc.string(), cx, cy, seq.seq_length).moves)
+                    std::cerr << "gentrack-demo: hint: " << sim_cmc.string()
+                              << " holds the camera's motion; --cmc-file " << sim_cmc.string()
+                              << " compensates it (not used without the flag)\n";
+            } catch (const gtk::ToolError &) {
+                // not a motion file after all: no hint
+            }
+        }
+    }
+    std::unique_ptr<gtk::CmcEstimator> cmc_est;
+    std::unique_ptr<gtk::CmcWriter> cmc_writer;
+    if (o.cmc)
+        cmc_est = std::make_unique<gtk::CmcEstimator>(o.cmc_model, o.cmc_width);
 
     // detections: a det.txt, or the detector in the frame loop
     gtk::DetFile dets;
@@ -703,8 +783,13 @@ int run(const Options &o)
                   << "; "
                   << (appearance ? o.appearance + " appearance from " + source
                                  : std::string(have_images ? "motion only (--no-appearance)"
-                                                           : "no img1/ folder: running on motion alone"))
-                  << "\n";
+                                                           : "no img1/ folder: running on motion alone"));
+        if (!o.cmc_file.empty())
+            std::cerr << "; camera motion from " << o.cmc_file << " (" << cmc_file.rows.size() << " lines)";
+        if (o.cmc)
+            std::cerr << "; camera motion estimated ("
+                      << gtk::CmcEstimator::model_name(o.cmc_model) << ")";
+        std::cerr << "\n";
     }
 
     // a video's length is known once it ends: read until then
@@ -717,6 +802,8 @@ int run(const Options &o)
     std::unique_ptr<gtk::ResultsWriter> det_writer;
     if (!o.save_det.empty())
         det_writer = std::make_unique<gtk::ResultsWriter>(o.save_det);
+    if (!o.save_cmc.empty())
+        cmc_writer = std::make_unique<gtk::CmcWriter>(o.save_cmc);
     cv::VideoWriter video;
     if (!o.video.empty()) {
         const bool avi = fs::path(o.video).extension() == ".avi";
@@ -734,7 +821,11 @@ int run(const Options &o)
     uint32_t live_tracks = 0;
     std::set<uint32_t> ids_born, ids_confirmed, ids_reported;
     uint64_t dropped = 0, rejected = 0, refused = 0;
-    const bool need_pixels = appearance || detecting || video.isOpened() || o.show;
+    const bool need_pixels = appearance || detecting || video.isOpened() || o.show || o.cmc;
+    int prev_f = 0;              // the previous processed frame (0: none yet)
+    uint64_t camera_steps = 0;   // steps given a camera motion
+    uint64_t camera_skipped = 0; // tracks the library could not map (counters.camera_skipped)
+    double cmc_seconds = 0.0;
     size_t cursor = 0; // the first det.txt row not yet handed to the tracker (rows sorted by frame)
     std::vector<gentrack_detection> fd;
     bool stopped_early = false; // by ESC or because no detection was left
@@ -792,14 +883,50 @@ int run(const Options &o)
             app.set_frame(img);
             app.seconds += std::chrono::duration<double>(Clock::now() - h0).count();
         }
+        // the camera's motion from the previous processed frame to this one
+        // (none for the first: the tracker has no track to move yet)
+        gtk::Motion motion;
+        int cmc_line = 0;
+        if (!o.cmc_file.empty() && prev_f > 0) {
+            motion = cmc_file.between(prev_f, f, &cmc_line);
+            // every line passed on its own; a product of several (--frames,
+            // skipped frames) could still fail the library's test
+            if (!gtk::motion_valid(motion, cx, cy))
+                fail(o.cmc_file + ":" + std::to_string(cmc_line) + ": the motion from frame " +
+                     std::to_string(prev_f) + " to frame " + std::to_string(f) +
+                     " (the lines in between composed) is not a camera motion gentrack accepts");
+        } else if (cmc_est) {
+            const auto c0 = Clock::now();
+            motion = cmc_est->estimate(img, fd);
+            cmc_seconds += std::chrono::duration<double>(Clock::now() - c0).count();
+            if (cmc_writer) {
+                if (!motion.none)
+                    cmc_writer->write(f, motion);
+                else if (cmc_est->last_outcome() == gtk::CmcEstimator::kStill)
+                    cmc_writer->comment("frame " + std::to_string(f) + ": still");
+                else if (cmc_est->last_outcome() != gtk::CmcEstimator::kFirst)
+                    cmc_writer->comment("frame " + std::to_string(f) + ": no estimate (" +
+                                        gtk::CmcEstimator::outcome_name(cmc_est->last_outcome()) + ")");
+            }
+        }
+        gentrack_frame in;
+        gentrack_frame_init(&in);
+        in.dets = fd.data();
+        in.n_dets = (uint32_t)fd.size();
+        in.frame = (uint32_t)f;
+        in.camera = gtk::to_camera(motion);
+        camera_steps += !motion.none;
         gentrack_result res;
         const double hog_before = app.seconds;
         const auto t0 = Clock::now();
-        const gentrack_status st = gentrack_step(trk, fd.data(), (uint32_t)fd.size(), (uint32_t)f, &res);
+        const gentrack_status st = gentrack_step_frame(trk, &in, &res);
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() -
                           (app.seconds - hog_before) * 1e3;
         if (st != GENTRACK_OK)
-            fail("frame " + std::to_string(f) + ": gentrack_step: " + gentrack_strerror(st));
+            fail("frame " + std::to_string(f) + ": gentrack_step_frame: " + gentrack_strerror(st) +
+                 (motion.none ? "" : " (with a camera motion)"));
+        prev_f = f;
+        camera_skipped += res.counters.camera_skipped;
         step_ms.push_back(ms);
         live_tracks = res.n_tracks;
         dropped += res.counters.detections_dropped;
@@ -836,6 +963,8 @@ int run(const Options &o)
     writer.commit();
     if (det_writer)
         det_writer->commit();
+    if (cmc_writer)
+        cmc_writer->commit();
     if (video.isOpened())
         video.release();
     // a det.txt that goes on after the video's last frame (not read to the end: unknown)
@@ -869,6 +998,32 @@ int run(const Options &o)
                          step_ms.empty() ? 0.0 : (double)detector->found / (double)step_ms.size(),
                          detector->found ? detector->weight_min : 0.0, detector->found ? detector->weight_max : 0.0,
                          o.save_det.empty() ? "" : " | saved: ", o.save_det.c_str());
+        if (!o.cmc_file.empty())
+            std::fprintf(stderr, "cmc: %s, a motion in %llu of %zu steps | tracks not mapped %llu\n",
+                         o.cmc_file.c_str(), (unsigned long long)camera_steps, step_ms.size(),
+                         (unsigned long long)camera_skipped);
+        if (cmc_est) {
+            const uint64_t tried = cmc_est->ms().size() - cmc_est->count(gtk::CmcEstimator::kFirst);
+            std::string why;
+            for (int k = gtk::CmcEstimator::kFewCorners; k < gtk::CmcEstimator::kOutcomes; k++) {
+                const auto oc = (gtk::CmcEstimator::Outcome)k;
+                if (cmc_est->count(oc))
+                    why += std::string(why.empty() ? " (" : ", ") + gtk::CmcEstimator::outcome_name(oc) + " " +
+                           std::to_string(cmc_est->count(oc));
+            }
+            if (!why.empty())
+                why += ")";
+            std::fprintf(stderr,
+                         "cmc: estimated %s at %dx%d, %.1f ms/frame median, %.1f s | %llu frames: %llu moving, "
+                         "%llu still (< %g px), %llu fell back to still%s | tracks not mapped %llu%s%s\n",
+                         gtk::CmcEstimator::model_name(o.cmc_model),
+                         cmc_est->work_width(), cmc_est->work_height(), percentile(cmc_est->ms(), 0.5), cmc_seconds,
+                         (unsigned long long)tried, (unsigned long long)cmc_est->count(gtk::CmcEstimator::kOk),
+                         (unsigned long long)cmc_est->count(gtk::CmcEstimator::kStill), cmc_est->params.still_px,
+                         (unsigned long long)cmc_est->fallbacks(), why.c_str(),
+                         (unsigned long long)camera_skipped, o.save_cmc.empty() ? "" : " | saved: ",
+                         o.save_cmc.c_str());
+        }
     }
     return 0;
 }
