@@ -10,6 +10,8 @@ test('modes-mot17', find_program('test_modes_mot17.sh'), args : [meson.project_b
 test('demo-input', find_program('test_demo_input.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'opencv'], timeout : 300)
 # a video file as input (--input, --det, --detector hog); the video is made from a gentrack-sim scene
 test('demo-video', find_program('test_demo_video.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'opencv'], timeout : 300)
+# camera-motion compensation: --cmc-file and --cmc on a gentrack-sim robot-moving scene, bad motion files
+test('demo-cmc', find_program('test_demo_cmc.sh'), args : [meson.project_build_root() / 'tools'], env : ['GENTRACK_EVAL=' + meson.project_source_root() / 'tools' / 'gentrack-eval'], depends : [gentrack_demo, gentrack_sim], suite : ['tools', 'opencv'], timeout : 300)
 test('compare', find_program('test_compare.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_demo, gentrack_bench], suite : ['tools', 'scripts'], timeout : 900)
 test('derive', find_program('test_derive.sh'), suite : ['tools', 'scripts'])
 test('bench-peers', find_program('test_bench_peers.sh'), args : [meson.project_build_root() / 'tools'], depends : [gentrack_bench, gentrack_sim], suite : ['tools', 'scripts'], timeout : 600)
