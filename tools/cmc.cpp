@@ -47,20 +47,6 @@ bool is_identity(const Motion &m)
     return true;
 }
 
-// The largest distance m moves a corner of a w x h image or its centre.
-double max_shift(const Motion &m, int w, int h)
-{
-    const double pts[5][2] = {{0, 0}, {(double)w, 0}, {0, (double)h}, {(double)w, (double)h}, {0.5 * w, 0.5 * h}};
-    double worst = 0.0;
-    for (const auto &p : pts) {
-        const double z = m.projective ? m.m[6] * p[0] + m.m[7] * p[1] + m.m[8] : 1.0;
-        const double x = (m.m[0] * p[0] + m.m[1] * p[1] + m.m[2]) / z, y = (m.m[3] * p[0] + m.m[4] * p[1] + m.m[5]) / z;
-        const double d = std::hypot(x - p[0], y - p[1]);
-        worst = std::isfinite(d) ? std::max(worst, d) : INFINITY;
-    }
-    return worst;
-}
-
 const char *const kHomographyNames[9] = {"h11", "h12", "h13", "h21", "h22", "h23", "h31", "h32", "h33"};
 const char *const kAffineNames[6] = {"a11", "a12", "a13", "a21", "a22", "a23"};
 
@@ -335,8 +321,15 @@ Motion CmcEstimator::estimate(const cv::Mat &bgr, const std::vector<gentrack_det
                     a.push_back(p0[i]);
                     b.push_back(p1[i]);
                 }
+            // the median flow, in full-size px: below still_px the camera stood still
+            std::vector<double> flow(a.size());
+            for (size_t i = 0; i < a.size(); i++)
+                flow[i] = std::hypot((b[i].x - a[i].x) / sx, (b[i].y - a[i].y) / sy);
+            std::nth_element(flow.begin(), flow.begin() + flow.size() / 2, flow.end());
             if ((int)a.size() < params.min_points) {
                 outcome = kFewFlows;
+            } else if (flow[flow.size() / 2] < params.still_px) {
+                outcome = kStill;
             } else {
                 std::vector<uchar> inl;
                 cv::Mat h;
@@ -383,9 +376,6 @@ Motion CmcEstimator::estimate(const cv::Mat &bgr, const std::vector<gentrack_det
                     if (!valid || scale < params.scale_min || scale > params.scale_max) {
                         out = Motion();
                         outcome = kImplausible;
-                    } else if (max_shift(out, full_w, full_h) < params.still_px) {
-                        out = Motion();
-                        outcome = kStill;
                     } else {
                         outcome = kOk;
                     }

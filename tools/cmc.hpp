@@ -85,10 +85,11 @@ CmcFile read_cmc_file(const std::string &path, float cx, float cy, int seq_lengt
 // max_width are scaled down first (the motion scaled back). When the
 // estimate fails (too few corners or flows, too few RANSAC inliers, or a
 // motion no camera makes between two frames) the step gets no motion and
-// the frame is counted as a fallback. An estimate that moves no corner of
-// the image and not its centre by still_px or more is a still camera's (the
-// estimate's own noise is about 0.05 px there): the step gets no motion
-// either, so compensation cannot perturb a still camera's tracking.
+// the frame is counted as a fallback. When the median flow is below
+// still_px the camera stood still (the flow's own noise is about 0.05 px):
+// the step gets no motion either, so an estimate's noise cannot perturb a
+// still camera's tracking (a homography fitted to a still camera's flows
+// moves the image corners by 0.3 px, at 1080p, in half the frames).
 class CmcEstimator {
 public:
     enum class Model { Similarity, Affine, Homography };
@@ -122,7 +123,7 @@ public:
         double mask_margin = 0.1;    // boxes grown by this share of their size ...
         double mask_pixels = 4.0;    // ... plus this many px each side
         double scale_min = 0.67, scale_max = 1.5; // sqrt(det) of the linear part at the centre
-        double still_px = 0.2;       // full-size px: less is taken as no motion
+        double still_px = 0.2;       // median flow in full-size px below which the camera is still
     };
     Params params;
 

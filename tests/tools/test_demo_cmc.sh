@@ -134,6 +134,14 @@ demo --seq "$tmp/still" --out "$tmp/s1.txt" --seed 1 --cmc-file "$tmp/still/cmc.
 demo --seq "$tmp/still" --out "$tmp/s2.txt" --seed 1 --cmc-file "$tmp/still/cmc_affine.txt" --quiet
 cmp -s "$tmp/s0.txt" "$tmp/s1.txt" && cmp -s "$tmp/s0.txt" "$tmp/s2.txt" \
     && ok "identity homographies and affines leave the results byte-identical" || bad "identity motion changed the results"
+# the estimate on a still camera's images: every frame still, nothing changes
+"$bin/gentrack-sim" --out "$tmp/still-img" --preset robot --frames 30 --seed 13 --images >/dev/null 2>&1 \
+    || { echo "FAIL: gentrack-sim still --images"; exit 1; }
+demo --seq "$tmp/still-img" --out "$tmp/si0.txt" --seed 1 --no-appearance --quiet
+demo --seq "$tmp/still-img" --out "$tmp/si1.txt" --seed 1 --no-appearance --cmc
+[ "$(rc)" -eq 0 ] && says "29 frames: 0 moving, 29 still" && cmp -s "$tmp/si0.txt" "$tmp/si1.txt" \
+    && ok "--cmc on a still camera: every frame still, the same results" \
+    || { bad "--cmc on a still camera (rc $(rc))"; cat "$tmp/log"; }
 # no images: --cmc is refused, --cmc-file works
 demo --seq "$tmp/still" --out "$tmp/s3.txt" --cmc
 [ "$(rc)" -eq 1 ] && says "img1: no such folder; --cmc estimates" && no_results "$tmp/s3.txt" \
