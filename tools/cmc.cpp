@@ -148,12 +148,14 @@ CmcFile read_cmc_file(const std::string &path, float cx, float cy, int seq_lengt
     const std::vector<std::string> lines = read_text_lines(path);
     CmcFile out;
     out.path = path;
-    int prev_frame = 0, prev_line = 0, beyond = 0, beyond_line = 0;
+    int prev_frame = 0, prev_line = 0, beyond = 0, beyond_line = 0, comments = 0;
     for (std::size_t li = 0; li < lines.size(); li++) {
         const int line = static_cast<int>(li + 1);
         const std::string_view text = trim(lines[li]);
-        if (text.empty() || text[0] == '#')
+        if (text.empty() || text[0] == '#') {
+            comments += !text.empty();
             continue;
+        }
         std::string_view fields[10];
         std::size_t n = 0, start = 0;
         for (;;) {
@@ -230,8 +232,9 @@ CmcFile read_cmc_file(const std::string &path, float cx, float cy, int seq_lengt
         out.warnings.push_back(path + ": " + std::to_string(beyond) + (beyond == 1 ? " line" : " lines") +
                                " for frames after seqLength " + std::to_string(seq_length) + " (first at line " +
                                std::to_string(beyond_line) + "): not used");
-    if (out.rows.empty() && !beyond)
-        out.warnings.push_back(path + ": no motion lines: every frame taken as still");
+    // (a file of comments alone is --save-cmc's for a still camera)
+    if (out.rows.empty() && !beyond && !comments)
+        out.warnings.push_back(path + ": empty: every frame taken as still");
     return out;
 }
 

@@ -49,7 +49,7 @@ bool motion_valid(const Motion &m, float cx, float cy, double *det = nullptr);
 //  - blank lines and lines starting with '#' are ignored;
 //  - frames strictly increasing; a frame without a line has no motion (the
 //    identity); lines for frames after seq_length (when > 0) are not used
-//    (one warning);
+//    (one warning); an empty file is one warning;
 //  - a homography is taken up to scale (one with a negative scale at the
 //    image centre is negated).
 //

@@ -178,6 +178,10 @@ demo --seq "$seq" --out "$tmp/good-out.txt" --no-appearance --cmc-file "$tmp/goo
 [ "$(rc)" -eq 0 ] && says "(3 lines)" && says "a motion in 2 of 60 steps" \
     && ok "accepted: comments, blanks, CRLF, exponents, gaps, mixed kinds, a negative scale" \
     || { bad "a well-formed unusual file (rc $(rc))"; cat "$tmp/log"; }
+: >"$tmp/empty.txt"
+demo --seq "$seq" --out "$tmp/empty-out.txt" --no-appearance --cmc-file "$tmp/empty.txt"
+[ "$(rc)" -eq 0 ] && says "warning: .*empty.txt: empty: every frame taken as still" && says "a motion in 0 of 60 steps" \
+    && ok "an empty file: a warning, no motion" || { bad "an empty file (rc $(rc))"; cat "$tmp/log"; }
 printf '1,1,0,0,0,1,0\n99,1,0,0,0,1,0\n' >"$tmp/long.txt"
 demo --seq "$seq" --out "$tmp/long-out.txt" --no-appearance --cmc-file "$tmp/long.txt"
 [ "$(rc)" -eq 0 ] && says "warning: .*long.txt: 1 line for frames after seqLength 60 (first at line 2): not used" \
