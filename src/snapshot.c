@@ -55,6 +55,22 @@ static uint64_t fnv1a(uint64_t h, const uint8_t *p, size_t n)
 
 #define FNV_BASIS UINT64_C(0xcbf29ce484222325)
 
+/* The tracker's scalar state, the part of it the arena's payload lacks. */
+static void state_of(const gentrack_tracker *trk, image_state *st)
+{
+    memset(st, 0, sizeof(*st));
+    st->rng = trk->rng;
+    st->next_id = trk->next_id;
+    st->frames = trk->frames;
+    st->last_frame = trk->last_frame;
+    st->last_clock_ms = trk->last_clock_ms;
+    st->has_clock = trk->has_clock;
+    st->n_tracks = trk->tracks.n;
+    st->steps = trk->steps;
+    st->next_group_id = trk->groups.next_id;
+    st->n_groups = trk->groups.n_prev;
+}
+
 static int tracker_ok(const gentrack_tracker *trk)
 {
     return trk->magic == GENTRACK_MAGIC && trk->arena == (const void *)trk;
@@ -85,7 +101,7 @@ gentrack_status gentrack_save(const gentrack_tracker *trk, void *buf, size_t cap
     if (cap < need)
         return GENTRACK_ERR_MEM_TOO_SMALL;
     memset(&head, 0, sizeof(head));
-    memset(&st, 0, sizeof(st));
+    state_of(trk, &st);
     head.magic = IMAGE_MAGIC;
     head.format = IMAGE_FORMAT;
     head.lib_version = GENTRACK_VERSION_NUMBER;
@@ -96,16 +112,6 @@ gentrack_status gentrack_save(const gentrack_tracker *trk, void *buf, size_t cap
     head.state_size = (uint32_t)sizeof(image_state);
     head.arena_size = trk->arena_size;
     head.payload_size = trk->arena_size - payload_offset();
-    st.rng = trk->rng;
-    st.next_id = trk->next_id;
-    st.frames = trk->frames;
-    st.last_frame = trk->last_frame;
-    st.last_clock_ms = trk->last_clock_ms;
-    st.has_clock = trk->has_clock;
-    st.n_tracks = trk->tracks.n;
-    st.steps = trk->steps;
-    st.next_group_id = trk->groups.next_id;
-    st.n_groups = trk->groups.n_prev;
     memcpy(out + sizeof(head), &trk->cfg, sizeof(gentrack_config));
     memcpy(out + sizeof(head) + sizeof(gentrack_config), &st, sizeof(st));
     memcpy(out + sizeof(head) + sizeof(gentrack_config) + sizeof(st), (const uint8_t *)trk + payload_offset(),
@@ -198,17 +204,7 @@ gentrack_status gentrack_copy(gentrack_tracker **out, const gentrack_tracker *sr
     s = gentrack_init(&trk, &src->cfg, mem, mem_size);
     if (s != GENTRACK_OK)
         return s;
-    memset(&st, 0, sizeof(st));
-    st.rng = src->rng;
-    st.next_id = src->next_id;
-    st.frames = src->frames;
-    st.last_frame = src->last_frame;
-    st.last_clock_ms = src->last_clock_ms;
-    st.has_clock = src->has_clock;
-    st.n_tracks = src->tracks.n;
-    st.steps = src->steps;
-    st.next_group_id = src->groups.next_id;
-    st.n_groups = src->groups.n_prev;
+    state_of(src, &st);
     transplant(trk, &st, (const uint8_t *)src + payload_offset(), src->arena_size - payload_offset());
     trk->describe = src->describe;
     trk->describe_user = src->describe_user;
