@@ -25,7 +25,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->image_height = 1080;
     cfg->grid_cell = 8;
     cfg->solver_capacity = 0; /* follows max_targets: gentrack_solver_side() */
-    cfg->max_age = 30;
+    cfg->weak_max_age_s = 1.0f; /* d_max: 30 frames at 30 fps */
     cfg->confirm_hits = 2;
     cfg->assoc_mode = GENTRACK_ASSOC_AUTO;
     cfg->region_cols = 3;
@@ -42,44 +42,44 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->filter_gain_x = 0.5f;
     cfg->filter_gain_v = 0.1f;
 
-    cfg->eps_x = 0.05f;
-    cfg->eps_v = 0.02f;
-    cfg->lambda_x = 0.5f;
-    cfg->lambda_v = 0.5f;
-    cfg->umax_x = 1.0f;
-    cfg->umax_v = 1.0f;
-    cfg->vmax = 0.25f;
+    cfg->box_noise = 0.05f;
+    cfg->velocity_noise = 0.02f;
+    cfg->noise_share = 0.5f;
+    cfg->velocity_share = 0.5f;
+    cfg->box_noise_bound = 1.0f;
+    cfg->velocity_noise_bound = 1.0f;
+    cfg->max_speed = 7.5f; /* V^max: 0.25 box per frame at 30 fps */
     cfg->coast_spread = 9.0f;
 
-    cfg->sigma_h = 0.5f;
-    cfg->sigma_p = 0.3f;
-    cfg->sigma_i = 0.2f;
-    cfg->lambda_s = 0.3f;
-    cfg->lambda_m = 0.7f;
-    cfg->motion_norm = 1.0f;
-    cfg->xi_p = 0.7f;
-    cfg->xi_v = 0.3f;
-    cfg->nei_radius = 1.0f;
-    cfg->pso_c1 = 2.05f;
-    cfg->pso_c2 = 2.05f;
+    cfg->fitness_history_weight = 0.5f;
+    cfg->fitness_personal_weight = 0.3f;
+    cfg->fitness_social_weight = 0.2f;
+    cfg->fitness_appearance_weight = 0.3f;
+    cfg->fitness_motion_weight = 0.7f;
+    cfg->fitness_motion_range = 1.0f;
+    cfg->social_position_weight = 0.7f;
+    cfg->social_velocity_weight = 0.3f;
+    cfg->neighbour_radius = 1.0f;
+    cfg->pso_cognitive = 2.05f;
+    cfg->pso_social = 2.05f;
 
-    cfg->lambda_p = 0.5f;
-    cfg->lambda_d = 0.45f;
-    cfg->lambda_h = 0.05f;
-    cfg->sigma_u = 0.85f;
-    cfg->sigma_d = 0.15f;
+    cfg->cost_motion_weight = 0.5f;
+    cfg->cost_confidence_weight = 0.45f;
+    cfg->cost_penalty_weight = 0.05f;
+    cfg->cost_iou_weight = 0.85f;
+    cfg->cost_distance_weight = 0.15f;
     cfg->iou_height_weight = 0.1f;
     cfg->cost_ceiling = 0.45f;
 
-    cfg->rho_re = 0.5f;
-    cfg->eta = 1.5f;
+    cfg->recovery_threshold = 0.5f;
+    cfg->penalty_onset = 1.5f;
     cfg->entrance_penalty = 0.0f;
-    cfg->delta_d = 0.8f;
-    cfg->sigma_g = 0.3f;
-    cfg->tau_v = 0.5f;
+    cfg->neighbour_follow_cosine = 0.8f;
+    cfg->global_best_trust = 0.3f;
+    cfg->coast_min_speed = 15.0f; /* tau_V: 0.5 px per frame at 30 fps */
 
     cfg->grid_inflate = 0.25f;
-    cfg->lambda_D = 1.5f;
+    cfg->pair_radius = 1.5f;
     cfg->size_gate = 1.3f;
 
     cfg->birth_confidence = 0.8f;
@@ -161,9 +161,9 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         return GENTRACK_ERR_CFG_GRID_CELL;
     if (cfg->solver_capacity > GENTRACK_SOLVER_LIMIT)
         return GENTRACK_ERR_CFG_SOLVER_CAPACITY;
-    if (!in_range_u32(cfg->max_age, 1, GENTRACK_MAX_AGE_LIMIT))
+    if (!in_range_f(cfg->weak_max_age_s, 0.0f, GENTRACK_MAX_COAST_S_LIMIT) || cfg->weak_max_age_s == 0.0f)
         return GENTRACK_ERR_CFG_MAX_AGE;
-    if (!in_range_u32(cfg->confirm_hits, 1, cfg->max_age))
+    if (!in_range_u32(cfg->confirm_hits, 1, GENTRACK_CONFIRM_HITS_LIMIT))
         return GENTRACK_ERR_CFG_CONFIRM_HITS;
     if (cfg->assoc_mode > GENTRACK_ASSOC_AUTO || !in_range_u32(cfg->region_cols, 1, 16) ||
         !in_range_u32(cfg->region_rows, 1, 16) || cfg->shared_top_n > gentrack_solver_side(cfg))
@@ -177,32 +177,35 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         !in_range_f(cfg->filter_gain_x, 0.0f, 1.0f) || cfg->filter_gain_x == 0.0f ||
         !in_range_f(cfg->filter_gain_v, 0.0f, 1.0f))
         return GENTRACK_ERR_CFG_MOTION_MODEL;
-    if (!finite_nonneg(cfg->eps_x) || !finite_nonneg(cfg->eps_v) || !finite_nonneg(cfg->umax_x) ||
-        !finite_nonneg(cfg->umax_v) || !finite_nonneg(cfg->vmax) ||
-        !sums_to_one(cfg->lambda_x, cfg->lambda_v, 0.0f) || !in_range_f(cfg->coast_spread, 0.0f, 1000.0f))
+    if (!in_range_f(cfg->box_noise, 0.0f, 10.0f) || !in_range_f(cfg->velocity_noise, 0.0f, 10.0f) ||
+        !in_range_f(cfg->box_noise_bound, 0.0f, 10.0f) || !in_range_f(cfg->velocity_noise_bound, 0.0f, 10.0f) ||
+        !in_range_f(cfg->max_speed, 0.0f, 1000.0f) || !sums_to_one(cfg->noise_share, cfg->velocity_share, 0.0f) ||
+        !in_range_f(cfg->coast_spread, 0.0f, 1000.0f))
         return GENTRACK_ERR_CFG_SAMPLING;
-    if (!sums_to_one(cfg->sigma_h, cfg->sigma_p, cfg->sigma_i))
+    if (!sums_to_one(cfg->fitness_history_weight, cfg->fitness_personal_weight, cfg->fitness_social_weight))
         return GENTRACK_ERR_CFG_PSO_WEIGHTS;
-    if (!sums_to_one(cfg->lambda_s, cfg->lambda_m, 0.0f) || !isfinite(cfg->motion_norm) ||
-        cfg->motion_norm <= 0.0f)
+    if (!sums_to_one(cfg->fitness_appearance_weight, cfg->fitness_motion_weight, 0.0f) ||
+        !in_range_f(cfg->fitness_motion_range, 0.0f, 100.0f) || cfg->fitness_motion_range == 0.0f)
         return GENTRACK_ERR_CFG_FITNESS_WEIGHTS;
-    if (!sums_to_one(cfg->xi_p, cfg->xi_v, 0.0f) || !isfinite(cfg->nei_radius) || cfg->nei_radius <= 0.0f)
+    if (!sums_to_one(cfg->social_position_weight, cfg->social_velocity_weight, 0.0f) ||
+        !in_range_f(cfg->neighbour_radius, 0.0f, 100.0f) || cfg->neighbour_radius == 0.0f)
         return GENTRACK_ERR_CFG_SOCIAL;
-    if (!finite_nonneg(cfg->pso_c1) || !finite_nonneg(cfg->pso_c2) || !(cfg->pso_c1 + cfg->pso_c2 > 4.0f))
+    if (!in_range_f(cfg->pso_cognitive, 0.0f, 10.0f) || !in_range_f(cfg->pso_social, 0.0f, 10.0f) ||
+        !(cfg->pso_cognitive + cfg->pso_social > 4.0f))
         return GENTRACK_ERR_CFG_PSO_COEFFS;
-    if (!sums_to_one(cfg->lambda_p, cfg->lambda_d, cfg->lambda_h))
+    if (!sums_to_one(cfg->cost_motion_weight, cfg->cost_confidence_weight, cfg->cost_penalty_weight))
         return GENTRACK_ERR_CFG_COST_WEIGHTS;
-    if (!sums_to_one(cfg->sigma_u, cfg->sigma_d, 0.0f) || !in_unit(cfg->iou_height_weight))
+    if (!sums_to_one(cfg->cost_iou_weight, cfg->cost_distance_weight, 0.0f) || !in_unit(cfg->iou_height_weight))
         return GENTRACK_ERR_CFG_MOTION_COST;
     if (!in_unit(cfg->cost_ceiling) || cfg->cost_ceiling == 0.0f)
         return GENTRACK_ERR_CFG_COST_CEILING;
-    if (!in_unit(cfg->rho_re) || !in_unit(cfg->sigma_g) || !in_unit(cfg->entrance_penalty) ||
-        !isfinite(cfg->eta) || cfg->eta <= 1.0f || !isfinite(cfg->delta_d) || cfg->delta_d < -1.0f ||
-        cfg->delta_d > 1.0f || !finite_nonneg(cfg->tau_v))
+    if (!in_unit(cfg->recovery_threshold) || !in_unit(cfg->global_best_trust) || !in_unit(cfg->entrance_penalty) ||
+        !in_range_f(cfg->penalty_onset, 1.0f, 1000.0f) || cfg->penalty_onset == 1.0f ||
+        !in_range_f(cfg->neighbour_follow_cosine, -1.0f, 1.0f) || !in_range_f(cfg->coast_min_speed, 0.0f, 1e6f))
         return GENTRACK_ERR_CFG_WEAK_UPDATE;
-    if (!isfinite(cfg->grid_inflate) || cfg->grid_inflate < 0.0f || cfg->grid_inflate > 4.0f)
+    if (!in_range_f(cfg->grid_inflate, 0.0f, 4.0f))
         return GENTRACK_ERR_CFG_GRID_INFLATE;
-    if (!isfinite(cfg->lambda_D) || cfg->lambda_D <= 1.0f ||
+    if (!in_range_f(cfg->pair_radius, 1.0f, 100.0f) || cfg->pair_radius == 1.0f ||
         !(cfg->size_gate == 0.0f || in_range_f(cfg->size_gate, 1.0f, 100.0f)))
         return GENTRACK_ERR_CFG_MASK_RADIUS;
     if (!in_unit(cfg->birth_confidence) || !in_unit(cfg->report_penalty) ||

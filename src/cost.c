@@ -14,7 +14,7 @@ float gentrack_appearance_cost(const gentrack_config *cfg, const float *ref, con
 
 float gentrack_mask_radius(const gentrack_config *cfg, const gentrack_box *det)
 {
-    return cfg->lambda_D * gentrack_box_diag(det);
+    return cfg->pair_radius * gentrack_box_diag(det);
 }
 
 int gentrack_pair_within(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det, float r)
@@ -39,7 +39,7 @@ int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, c
 float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *particle, const gentrack_box *det)
 {
     const float iou = gentrack_box_iou_combined(particle, det, cfg->iou_height_weight);
-    return cfg->sigma_u * (1.0f - iou) + cfg->sigma_d * gentrack_box_dist_cost(particle, det);
+    return cfg->cost_iou_weight * (1.0f - iou) + cfg->cost_distance_weight * gentrack_box_dist_cost(particle, det);
 }
 
 /* The eq.6 particle terms of one pair for m particles, into out[]: the
@@ -138,13 +138,13 @@ GENTRACK_PARTICLE_KERNEL static void pair_costs_k(const gentrack_config *cfg, co
             const gentrack_box *det = &boxes[idx[i]];
             const det_consts dc = {det->u, det->v, 0.5f * det->w, 0.5f * det->h, det->w * det->h,
                                    sqrtf(det->w * det->w + det->h * det->h)};
-            particle_terms(p->x[0] + j, p->x[1] + j, &z, m, &dc, cfg->iou_height_weight, cfg->sigma_u,
-                           cfg->sigma_d, terms);
+            particle_terms(p->x[0] + j, p->x[1] + j, &z, m, &dc, cfg->iou_height_weight, cfg->cost_iou_weight,
+                           cfg->cost_distance_weight, terms);
             out[i] += fixed_order_sum(terms, m);
         }
     }
     for (i = 0; i < n; i++)
-        out[i] = cfg->lambda_p * (out[i] / (float)S) + cfg->lambda_d * (1.0f - conf[idx[i]]) + cfg->lambda_h * penalty;
+        out[i] = cfg->cost_motion_weight * (out[i] / (float)S) + cfg->cost_confidence_weight * (1.0f - conf[idx[i]]) + cfg->cost_penalty_weight * penalty;
 }
 
 void gentrack_pair_costs(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,

@@ -73,7 +73,7 @@ void gentrack_find_neighbours(const gentrack_config *cfg, gentrack_tracks *tr)
     for (r = 0; r < tr->n; r++) {
         const uint32_t t = tr->by_u[r];
         const gentrack_box *a = &tr->box[t];
-        const float eps = cfg->nei_radius * gentrack_box_diag(a);
+        const float eps = cfg->neighbour_radius * gentrack_box_diag(a);
         float best[GENTRACK_MAX_NEIGHBOURS];
         uint32_t n = 0;
         if (isfinite(a->u)) {
@@ -141,10 +141,10 @@ static void consts_of(const gentrack_pso_ctx *c, uint32_t t, track_consts *k)
     const float diag = gentrack_box_diag(me);
     gentrack_motion_bounds mb;
     gentrack_motion_bounds_of(cfg, me, &mb);
-    k->d_om = cfg->motion_norm * diag;
-    k->eps2 = 2.0f * cfg->nei_radius * diag;
+    k->d_om = cfg->fitness_motion_range * diag;
+    k->eps2 = 2.0f * cfg->neighbour_radius * diag;
     /* V_s^max = V^max + U_V^max, as a magnitude of the centre velocity */
-    k->vs_max = centre_dist(mb.vmax[0] + mb.uv[0], mb.vmax[1] + mb.uv[1]) * c->steps;
+    k->vs_max = centre_dist(mb.max_speed[0] + mb.uv[0], mb.max_speed[1] + mb.uv[1]) * c->steps;
 }
 
 /* The four component arrays of m particle positions. */
@@ -196,7 +196,7 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
         }
     }
     for (s = 0; s < m; s++)
-        out[s] = (cfg->xi_p * sp[s] + cfg->xi_v * sv[s]) / (float)n;
+        out[s] = (cfg->social_position_weight * sp[s] + cfg->social_velocity_weight * sv[s]) / (float)n;
 }
 
 float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float x[4])
@@ -241,8 +241,8 @@ static void appearance_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t i0,
     for (s = 0; s < m; s++) {
         const float *dx = &p->desc[(size_t)(i0 + s) * A];
         if (c->tr->has_ref[t])
-            fh[s] += c->lambda_s * gentrack_cosine(dx, &c->tr->ref_desc[(size_t)t * A], A);
-        fp[s] += c->lambda_s * gentrack_cosine(dx, &p->prev_desc[(size_t)(i0 + s) * A], A);
+            fh[s] += c->fitness_appearance_weight * gentrack_cosine(dx, &c->tr->ref_desc[(size_t)t * A], A);
+        fp[s] += c->fitness_appearance_weight * gentrack_cosine(dx, &p->prev_desc[(size_t)(i0 + s) * A], A);
     }
 }
 
@@ -255,7 +255,7 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
     const uint32_t i0 = t * p->per_target + s0, w0 = gentrack_swarm_base(p, t) + s0;
     const chunk_pos pos = {{p->x[0] + i0, p->x[1] + i0, p->x[2] + i0, p->x[3] + i0}};
     const chunk_pos prev = {{p->prev_x[0] + w0, p->prev_x[1] + w0, p->prev_x[2] + w0, p->prev_x[3] + w0}};
-    const float lm = c->lambda_m, sh = cfg->sigma_h, sp = cfg->sigma_p, si = cfg->sigma_i;
+    const float lm = c->fitness_motion_weight, sh = cfg->fitness_history_weight, sp = cfg->fitness_personal_weight, si = cfg->fitness_social_weight;
     float fh[GENTRACK_PARTICLE_CHUNK], fp[GENTRACK_PARTICLE_CHUNK], so[GENTRACK_PARTICLE_CHUNK];
     uint32_t s;
 
@@ -272,7 +272,7 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
         fh[s] *= lm;
         fp[s] *= lm;
     }
-    if (c->lambda_s > 0.0f)
+    if (c->fitness_appearance_weight > 0.0f)
         appearance_chunk(c, t, i0, m, fh, fp);
     social_chunk(c, t, &pos, m, kc, so);
     for (s = 0; s < m; s++)
@@ -377,7 +377,7 @@ static void move_component(float *restrict x, float *restrict vx, const float *r
 static void move_chunk(const gentrack_pso_ctx *c, gentrack_particles *p, const float gb[4], const float lim[4],
                        const float *r, uint32_t i0, uint32_t w0, uint32_t m)
 {
-    const move_consts mc = {c->chi, c->cfg->pso_c1, c->cfg->pso_c2};
+    const move_consts mc = {c->chi, c->cfg->pso_cognitive, c->cfg->pso_social};
     uint32_t k;
     for (k = 0; k < 4; k++)
         move_component(p->x[k] + i0, p->vx[k] + w0, p->bx[k] + w0, p->prev_x[k] + w0, r + k * m, r + (4u + k) * m, m,
@@ -398,7 +398,7 @@ GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentr
 
     gentrack_motion_bounds_of(c->cfg, &c->tr->box[t], &mb);
     for (k = 0; k < 4; k++)
-        lim[k] = (mb.vmax[k] + mb.uv[k]) * c->steps; /* V_s^max per component, over the step */
+        lim[k] = (mb.max_speed[k] + mb.uv[k]) * c->steps; /* V_s^max per component, over the step */
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
         const uint32_t m = chunk_len(S, s);
         gentrack_lanes_unit(rng, r, 8u * m);

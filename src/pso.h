@@ -12,8 +12,8 @@ typedef struct gentrack_pso_ctx {
     gentrack_tracks *tr;
     gentrack_particles *p;
     uint32_t desc_len;      /* A; 0 or appearance off this frame: motion only */
-    float lambda_s;         /* eq.3 weights in use (lambda_s = 0 without appearance) */
-    float lambda_m;
+    float fitness_appearance_weight; /* eq.3 lambda_s, lambda_m in use (lambda_s = 0 without appearance) */
+    float fitness_motion_weight;
     float chi;              /* Clerc-Kennedy constriction factor */
     float steps;            /* nominal frames this step advances (velocities and their bounds scale by it) */
 } gentrack_pso_ctx;

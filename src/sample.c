@@ -8,9 +8,9 @@ void gentrack_motion_bounds_of(const gentrack_config *cfg, const gentrack_box *b
     const float size[4] = {b->w, b->h, b->w, b->h};
     int k;
     for (k = 0; k < 4; k++) {
-        out->ux[k] = cfg->umax_x * size[k];
-        out->uv[k] = cfg->umax_v * size[k];
-        out->vmax[k] = cfg->vmax * size[k];
+        out->ux[k] = cfg->box_noise_bound * size[k];
+        out->uv[k] = cfg->velocity_noise_bound * size[k];
+        out->max_speed[k] = cfg->max_speed / cfg->frame_rate * size[k]; /* per second -> per frame */
     }
 }
 
@@ -18,10 +18,10 @@ void gentrack_clamp_velocity(float v[4], const gentrack_motion_bounds *mb)
 {
     int k;
     for (k = 0; k < 4; k++) {
-        if (!(v[k] <= mb->vmax[k]))
-            v[k] = v[k] != v[k] ? 0.0f : mb->vmax[k]; /* NaN -> 0 */
-        if (v[k] < -mb->vmax[k])
-            v[k] = -mb->vmax[k];
+        if (!(v[k] <= mb->max_speed[k]))
+            v[k] = v[k] != v[k] ? 0.0f : mb->max_speed[k]; /* NaN -> 0 */
+        if (v[k] < -mb->max_speed[k])
+            v[k] = -mb->max_speed[k];
     }
 }
 
@@ -53,13 +53,13 @@ static void sample_chunk(const gentrack_config *cfg, const float base[4], const 
                          const gentrack_motion_bounds *mb, const float *r, gentrack_particles *p, uint32_t i0,
                          uint32_t m)
 {
-    const float gx = cfg->lambda_x * cfg->eps_x;
+    const float gx = cfg->noise_share * cfg->box_noise;
     uint32_t k;
     for (k = 0; k < 4; k++) {
         /* a NaN track velocity counts as 0, as in gentrack_clamp_velocity */
-        const component_bounds cb = {v[k] == v[k] ? v[k] : 0.0f, cfg->eps_v * mb->uv[k], mb->vmax[k],
+        const component_bounds cb = {v[k] == v[k] ? v[k] : 0.0f, cfg->velocity_noise * mb->uv[k], mb->max_speed[k],
                                      gx * mb->ux[k], base[k], k >= 2 ? GENTRACK_MIN_SIDE : -FLT_MAX};
-        sample_component(p->x[k] + i0, r + k * m, r + (4u + k) * m, m, cfg->lambda_v, &cb);
+        sample_component(p->x[k] + i0, r + k * m, r + (4u + k) * m, m, cfg->velocity_share, &cb);
     }
 }
 
@@ -80,7 +80,7 @@ GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *c
     for (k = 0; k < 4; k++) {
         mb.ux[k] *= spread;
         mb.uv[k] *= spread * steps; /* velocities over the step's nominal frames */
-        mb.vmax[k] *= steps;
+        mb.max_speed[k] *= steps;
     }
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
         const uint32_t m = S - s < GENTRACK_PARTICLE_CHUNK ? S - s : GENTRACK_PARTICLE_CHUNK;

@@ -17,7 +17,7 @@
 typedef struct gentrack_motion_bounds {
     float ux[4];    /* U_X^max = umax_x * (w, h, w, h) */
     float uv[4];    /* U_V^max = umax_v * (w, h, w, h) */
-    float vmax[4];  /* V^max = vmax * (w, h, w, h) */
+    float max_speed[4]; /* V^max per frame = max_speed / frame_rate * (w, h, w, h) */
 } gentrack_motion_bounds;
 
 void gentrack_motion_bounds_of(const gentrack_config *cfg, const gentrack_box *b,

@@ -47,28 +47,32 @@ const char *gentrack_strerror(gentrack_status status)
         return "config: grid_cell must be in [1, image size] and the grid within GENTRACK_GRID_LABEL_LIMIT labels";
     case GENTRACK_ERR_CFG_SOLVER_CAPACITY:
         return "config: solver_capacity must be 0 (follow max_targets) or at most GENTRACK_SOLVER_LIMIT";
-    case GENTRACK_ERR_CFG_MAX_AGE: return "config: max_age must be in [1, GENTRACK_MAX_AGE_LIMIT]";
-    case GENTRACK_ERR_CFG_CONFIRM_HITS: return "config: confirm_hits must be in [1, max_age]";
+    case GENTRACK_ERR_CFG_MAX_AGE: return "config: weak_max_age_s must be in (0, GENTRACK_MAX_COAST_S_LIMIT] seconds";
+    case GENTRACK_ERR_CFG_CONFIRM_HITS: return "config: confirm_hits must be in [1, GENTRACK_CONFIRM_HITS_LIMIT]";
     case GENTRACK_ERR_CFG_MAX_COAST: return "config: max_coast_s must be in (0, GENTRACK_MAX_COAST_S_LIMIT] seconds";
     case GENTRACK_ERR_CFG_ASSOC_MODE:
         return "config: assoc_mode must be a gentrack_assoc_mode, region_cols/rows in [1, 16], shared_top_n <= solver_capacity";
     case GENTRACK_ERR_CFG_SAMPLING:
-        return "config: eq.1 needs eps_x, eps_v, umax_x, umax_v, vmax >= 0, lambda_x + lambda_v = 1 and "
-               "coast_spread in [0, 1000]";
-    case GENTRACK_ERR_CFG_PSO_WEIGHTS: return "config: eq.2 needs sigma_h, sigma_p, sigma_i >= 0 summing to 1";
+        return "config: eq.1 needs box_noise, velocity_noise, box_noise_bound, velocity_noise_bound in [0, 10], "
+               "max_speed and coast_spread in [0, 1000], noise_share + velocity_share = 1";
+    case GENTRACK_ERR_CFG_PSO_WEIGHTS: return "config: eq.2 needs fitness_history_weight, fitness_personal_weight, fitness_social_weight >= 0 summing to 1";
     case GENTRACK_ERR_CFG_FITNESS_WEIGHTS:
-        return "config: eq.3 needs lambda_s, lambda_m >= 0 summing to 1 and motion_norm > 0";
-    case GENTRACK_ERR_CFG_SOCIAL: return "config: eq.4 needs xi_p, xi_v >= 0 summing to 1 and nei_radius > 0";
-    case GENTRACK_ERR_CFG_PSO_COEFFS: return "config: PSO needs pso_c1, pso_c2 >= 0 with pso_c1 + pso_c2 > 4";
+        return "config: eq.3 needs fitness_appearance_weight, fitness_motion_weight >= 0 summing to 1 and "
+               "fitness_motion_range in (0, 100]";
+    case GENTRACK_ERR_CFG_SOCIAL: return "config: eq.4 needs social_position_weight, social_velocity_weight >= 0 summing to 1 and "
+               "neighbour_radius in (0, 100]";
+    case GENTRACK_ERR_CFG_PSO_COEFFS: return "config: PSO needs pso_cognitive, pso_social in [0, 10] summing to more than 4";
     case GENTRACK_ERR_CFG_COST_WEIGHTS:
-        return "config: eq.5 needs lambda_p, lambda_d, lambda_h >= 0 summing to 1";
+        return "config: eq.5 needs cost_motion_weight, cost_confidence_weight, cost_penalty_weight >= 0 summing to 1";
     case GENTRACK_ERR_CFG_MOTION_COST:
-        return "config: eq.6 needs sigma_u, sigma_d >= 0 summing to 1 and iou_height_weight in [0, 1]";
+        return "config: eq.6 needs cost_iou_weight, cost_distance_weight >= 0 summing to 1 and iou_height_weight "
+               "in [0, 1]";
     case GENTRACK_ERR_CFG_COST_CEILING: return "config: cost_ceiling must be in (0, 1]";
     case GENTRACK_ERR_CFG_WEAK_UPDATE:
-        return "config: eq.7-9 need rho_re, sigma_g, entrance_penalty in [0, 1], eta > 1, delta_d in [-1, 1], tau_v >= 0";
+        return "config: eq.7-9 need recovery_threshold, global_best_trust, entrance_penalty in [0, 1], penalty_onset "
+               "in (1, 1000], neighbour_follow_cosine in [-1, 1], coast_min_speed in [0, 1e6]";
     case GENTRACK_ERR_CFG_GRID_INFLATE: return "config: eq.11 needs grid_inflate in [0, 4]";
-    case GENTRACK_ERR_CFG_MASK_RADIUS: return "config: eq.12 needs lambda_D > 1 and size_gate 0 or in [1, 100]";
+    case GENTRACK_ERR_CFG_MASK_RADIUS: return "config: eq.12 needs pair_radius in (1, 100] and size_gate 0 or in [1, 100]";
     case GENTRACK_ERR_CFG_LIFECYCLE:
         return "config: birth_confidence and report_penalty must be in [0, 1], report_coast_s in [0, max_coast_s]";
     case GENTRACK_ERR_CFG_ENTRANCES:

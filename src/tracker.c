@@ -481,8 +481,8 @@ static int swarm_all_tracks(gentrack_tracker *trk, gentrack_pso_ctx *c, gentrack
     if (appearance)
         save_particle_descriptors(trk);
     /* eq.3 without appearance: lambda_s counts as 0, so f = f_m */
-    c->lambda_s = appearance ? trk->cfg.lambda_s : 0.0f;
-    c->lambda_m = appearance ? trk->cfg.lambda_m : 1.0f;
+    c->fitness_appearance_weight = appearance ? trk->cfg.fitness_appearance_weight : 0.0f;
+    c->fitness_motion_weight = appearance ? trk->cfg.fitness_motion_weight : 1.0f;
     for (t = 0; t < n; t++)
         gentrack_pso_init(c, t);
     for (it = 0; it < trk->cfg.pso_iterations; it++) {
@@ -492,8 +492,8 @@ static int swarm_all_tracks(gentrack_tracker *trk, gentrack_pso_ctx *c, gentrack
             save_particle_descriptors(trk);
             appearance = describe_particles(trk, ctr);
             if (!appearance) {
-                c->lambda_s = 0.0f;
-                c->lambda_m = 1.0f;
+                c->fitness_appearance_weight = 0.0f;
+                c->fitness_motion_weight = 1.0f;
             }
         }
         for (t = 0; t < n; t++)
@@ -513,10 +513,10 @@ static int refine_particles(gentrack_tracker *trk, int appearance, gentrack_coun
     c.tr = &trk->tracks;
     c.p = &trk->particles;
     c.desc_len = cfg->descriptor_len;
-    c.chi = gentrack_pso_constriction(cfg->pso_c1, cfg->pso_c2);
+    c.chi = gentrack_pso_constriction(cfg->pso_cognitive, cfg->pso_social);
     c.steps = trk->steps;
-    c.lambda_s = 0.0f;
-    c.lambda_m = 1.0f;
+    c.fitness_appearance_weight = 0.0f;
+    c.fitness_motion_weight = 1.0f;
     sample_all(trk);
     gentrack_lap(sw, GENTRACK_STAGE_SAMPLE);
     if (appearance)
@@ -583,7 +583,7 @@ static int detection_descriptors(gentrack_tracker *trk, const float *descriptors
                                  int *failed)
 {
     const gentrack_config *cfg = &trk->cfg;
-    const int wanted = cfg->lambda_s > 0.0f || cfg->appearance_weight > 0.0f || cfg->reid_s > 0.0f;
+    const int wanted = cfg->fitness_appearance_weight > 0.0f || cfg->appearance_weight > 0.0f || cfg->reid_s > 0.0f;
     *failed = 0;
     if (cfg->descriptor_len == 0 || trk->dets.n == 0)
         return 0;
@@ -727,7 +727,7 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
                          &ctr.detections_dropped);
     det_app = detection_descriptors(trk, descriptors, &ctr, &failed);
     /* eq.3's f_s needs the callback for the particles */
-    pso_app = trk->describe != NULL && cfg->descriptor_len > 0 && cfg->lambda_s > 0.0f && !failed;
+    pso_app = trk->describe != NULL && cfg->descriptor_len > 0 && cfg->fitness_appearance_weight > 0.0f && !failed;
     gentrack_lap(&sw, GENTRACK_STAGE_INGEST);
 
     predict(trk);

@@ -33,7 +33,7 @@ float gentrack_recovery_trust(const gentrack_config *cfg, int has_strong_neighbo
     float s;
     if (!has_strong_neighbour)
         return 1.0f;
-    s = cfg->rho_re - f_g + delta_e;
+    s = cfg->recovery_threshold - f_g + delta_e;
     return s > 0.0f ? 1.0f : (s < 0.0f ? -1.0f : 0.0f);
 }
 
@@ -69,11 +69,10 @@ float gentrack_exp_neg(float x)
     return p * scale;
 }
 
-float gentrack_weak_delta(const gentrack_config *cfg, uint32_t l, float f_g, float delta_e)
+float gentrack_weak_delta(const gentrack_config *cfg, float l, float f_g, float delta_e)
 {
-    const float sigma = cfg->eta * (float)cfg->max_age;
-    const float lf = (float)l;
-    const float grow = 1.0f - gentrack_exp_neg(-(lf * lf) / (2.0f * sigma * sigma));
+    const float sigma = cfg->penalty_onset * (float)gentrack_weak_age_frames(cfg); /* sigma = eta d_max */
+    const float grow = 1.0f - gentrack_exp_neg(-(l * l) / (2.0f * sigma * sigma));
     return grow * (1.0f - f_g + delta_e);
 }
 
@@ -91,6 +90,12 @@ float gentrack_entrance_penalty(const gentrack_config *cfg, float u, float v)
 /* Frame counts from seconds: a product a hair above an integer (1.0 s at
  * 30 fps = 30.000002) must not round to the next frame. */
 #define FRAME_SLACK 1e-3f
+
+uint32_t gentrack_weak_age_frames(const gentrack_config *cfg)
+{
+    const float f = ceilf(cfg->weak_max_age_s * cfg->frame_rate - FRAME_SLACK);
+    return f < 1.0f ? 1u : (uint32_t)f; /* validated: at most 3.6e6 */
+}
 
 uint32_t gentrack_coast_frames(const gentrack_config *cfg)
 {
@@ -206,18 +211,18 @@ static void move_weak(gentrack_update_ctx *c, uint32_t t)
         const float dv = gentrack_median(cv, nb) - gentrack_median(pv, nb);
         const float dn = sqrtf(du * du + dv * dv);
         const float delta = dn > 0.0f ? (vel[0] * du + vel[1] * dv) / (speed * dn) : 0.0f;
-        if (delta >= cfg->delta_d) {
+        if (delta >= cfg->neighbour_follow_cosine) {
             tr->box[t].u = tr->prev[t].u + du;
             tr->box[t].v = tr->prev[t].v + dv;
             return;
         }
     }
     /* eq.9 gate: slow tracks stay put */
-    if (speed < cfg->tau_v)
+    if (speed < cfg->coast_min_speed / cfg->frame_rate) /* per second -> per frame */
         return;
     /* eq.8 second case with eq.9's prediction */
-    tr->box[t].u = (1.0f - cfg->sigma_g) * (tr->prev[t].u + vel[0] * c->steps) + cfg->sigma_g * tr->gbest[t].u;
-    tr->box[t].v = (1.0f - cfg->sigma_g) * (tr->prev[t].v + vel[1] * c->steps) + cfg->sigma_g * tr->gbest[t].v;
+    tr->box[t].u = (1.0f - cfg->global_best_trust) * (tr->prev[t].u + vel[0] * c->steps) + cfg->global_best_trust * tr->gbest[t].u;
+    tr->box[t].v = (1.0f - cfg->global_best_trust) * (tr->prev[t].v + vel[1] * c->steps) + cfg->global_best_trust * tr->gbest[t].v;
 }
 
 static int has_strong_neighbour(const gentrack_tracks *tr, uint32_t t)
@@ -233,7 +238,7 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
 {
     const gentrack_config *cfg = c->cfg;
     gentrack_tracks *tr = c->tr;
-    const float dmax = (float)cfg->max_age;
+    const float dmax = (float)gentrack_weak_age_frames(cfg);
     float de, zeta, dt;
 
     if (!tr->confirmed[t]) {
@@ -250,7 +255,7 @@ static void update_weak(gentrack_update_ctx *c, uint32_t t)
     /* eq.7 */
     de = gentrack_entrance_penalty(cfg, tr->prev[t].u, tr->prev[t].v);
     zeta = gentrack_recovery_trust(cfg, has_strong_neighbour(tr, t), tr->gbest_fit[t], de);
-    dt = gentrack_weak_delta(cfg, tr->unmatched[t], tr->gbest_fit[t], de);
+    dt = gentrack_weak_delta(cfg, tr->lost[t], tr->gbest_fit[t], de); /* l in nominal frames */
     tr->pen[t] = clampf(tr->pen[t] + zeta * dt, 0.0f, 1.0f);
     tr->age[t] = clampf(tr->age[t] + zeta * dt * dmax, 0.0f, dmax);
     move_weak(c, t);

@@ -31,7 +31,7 @@ float gentrack_recovery_trust(const gentrack_config *cfg, int has_strong_neighbo
 float gentrack_exp_neg(float x);
 
 /* Delta_t of eq.7 for l consecutive unmatched frames. */
-float gentrack_weak_delta(const gentrack_config *cfg, uint32_t l, float f_g, float delta_e);
+float gentrack_weak_delta(const gentrack_config *cfg, float l, float f_g, float delta_e);
 
 /* Delta_e: entrance_penalty when (u, v) lies in a configured entrance area. */
 float gentrack_entrance_penalty(const gentrack_config *cfg, float u, float v);
@@ -39,6 +39,9 @@ float gentrack_entrance_penalty(const gentrack_config *cfg, float u, float v);
 /* Unmatched frames after which a weak track is removed: max_coast_s at
  * frame_rate, rounded up, at least 1. */
 uint32_t gentrack_coast_frames(const gentrack_config *cfg);
+
+/* eq.7's d_max in frames: weak_max_age_s at frame_rate, at least 1. */
+uint32_t gentrack_weak_age_frames(const gentrack_config *cfg);
 
 /* A confirmed weak track is reported while it has coasted at most this many
  * frames: report_coast_s at frame_rate, rounded down (0: never by time). */

@@ -313,8 +313,8 @@ static void test_callback_failure_motion_only(void **state)
     cb_ctx cb = {0, 0, desc_a};
     rig r;
     (void)state;
-    c.lambda_s = 0.3f;
-    c.lambda_m = 0.7f;
+    c.fitness_appearance_weight = 0.3f;
+    c.fitness_motion_weight = 0.7f;
     rig_open(&r, &c);
     assert_int_equal(gentrack_set_appearance(r.trk, describe, &cb), GENTRACK_OK);
     step(&r, &d, 1, NULL, &res); /* birth: reference = desc_a */

@@ -33,15 +33,15 @@ static void test_defaults_sum_to_one(void **state)
 {
     gentrack_config c = base();
     (void)state;
-    assert_float_equal(c.lambda_x + c.lambda_v, 1.0f, 1e-6f);
-    assert_float_equal(c.sigma_h + c.sigma_p + c.sigma_i, 1.0f, 1e-6f);
-    assert_float_equal(c.lambda_s + c.lambda_m, 1.0f, 1e-6f);
-    assert_float_equal(c.xi_p + c.xi_v, 1.0f, 1e-6f);
-    assert_float_equal(c.lambda_p + c.lambda_d + c.lambda_h, 1.0f, 1e-6f);
-    assert_float_equal(c.sigma_u + c.sigma_d, 1.0f, 1e-6f);
-    assert_true(c.pso_c1 + c.pso_c2 > 4.0f);
-    assert_true(c.eta > 1.0f);
-    assert_true(c.lambda_D > 1.0f);
+    assert_float_equal(c.noise_share + c.velocity_share, 1.0f, 1e-6f);
+    assert_float_equal(c.fitness_history_weight + c.fitness_personal_weight + c.fitness_social_weight, 1.0f, 1e-6f);
+    assert_float_equal(c.fitness_appearance_weight + c.fitness_motion_weight, 1.0f, 1e-6f);
+    assert_float_equal(c.social_position_weight + c.social_velocity_weight, 1.0f, 1e-6f);
+    assert_float_equal(c.cost_motion_weight + c.cost_confidence_weight + c.cost_penalty_weight, 1.0f, 1e-6f);
+    assert_float_equal(c.cost_iou_weight + c.cost_distance_weight, 1.0f, 1e-6f);
+    assert_true(c.pso_cognitive + c.pso_social > 4.0f);
+    assert_true(c.penalty_onset > 1.0f);
+    assert_true(c.pair_radius > 1.0f);
 }
 
 #define EXPECT(field, value, code)                                                   \
@@ -86,10 +86,12 @@ static void test_capacities(void **state)
     EXPECT(grid_cell, 1081, GENTRACK_ERR_CFG_GRID_CELL); /* larger than the image */
     EXPECT(grid_cell, 1, GENTRACK_ERR_CFG_GRID_CELL);    /* 1920x1080 cells: too many labels */
     EXPECT(solver_capacity, GENTRACK_SOLVER_LIMIT + 1, GENTRACK_ERR_CFG_SOLVER_CAPACITY);
-    EXPECT(max_age, 0, GENTRACK_ERR_CFG_MAX_AGE);
-    EXPECT(max_age, GENTRACK_MAX_AGE_LIMIT + 1, GENTRACK_ERR_CFG_MAX_AGE);
+    EXPECT(weak_max_age_s, 0.0f, GENTRACK_ERR_CFG_MAX_AGE);
+    EXPECT(weak_max_age_s, -1.0f, GENTRACK_ERR_CFG_MAX_AGE);
+    EXPECT(weak_max_age_s, NAN, GENTRACK_ERR_CFG_MAX_AGE);
+    EXPECT(weak_max_age_s, GENTRACK_MAX_COAST_S_LIMIT * 1.01f, GENTRACK_ERR_CFG_MAX_AGE);
     EXPECT(confirm_hits, 0, GENTRACK_ERR_CFG_CONFIRM_HITS);
-    EXPECT(confirm_hits, 31, GENTRACK_ERR_CFG_CONFIRM_HITS); /* > max_age 30 */
+    EXPECT(confirm_hits, GENTRACK_CONFIRM_HITS_LIMIT + 1, GENTRACK_ERR_CFG_CONFIRM_HITS);
     EXPECT(assoc_mode, 4, GENTRACK_ERR_CFG_ASSOC_MODE);
     EXPECT(region_cols, 0, GENTRACK_ERR_CFG_ASSOC_MODE);
     EXPECT(region_rows, 17, GENTRACK_ERR_CFG_ASSOC_MODE);
@@ -175,38 +177,64 @@ static void test_time_and_motion(void **state)
 static void test_weights(void **state)
 {
     (void)state;
-    EXPECT(eps_x, -0.1f, GENTRACK_ERR_CFG_SAMPLING);
-    EXPECT(eps_v, NAN, GENTRACK_ERR_CFG_SAMPLING);
-    EXPECT(vmax, INFINITY, GENTRACK_ERR_CFG_SAMPLING);
-    EXPECT(lambda_x, 0.9f, GENTRACK_ERR_CFG_SAMPLING);
-    EXPECT(sigma_h, 0.9f, GENTRACK_ERR_CFG_PSO_WEIGHTS);
-    EXPECT(sigma_i, -0.2f, GENTRACK_ERR_CFG_PSO_WEIGHTS);
-    EXPECT(lambda_s, NAN, GENTRACK_ERR_CFG_FITNESS_WEIGHTS);
-    EXPECT(motion_norm, 0.0f, GENTRACK_ERR_CFG_FITNESS_WEIGHTS);
-    EXPECT(xi_p, 0.2f, GENTRACK_ERR_CFG_SOCIAL);
-    EXPECT(nei_radius, -1.0f, GENTRACK_ERR_CFG_SOCIAL);
-    EXPECT(pso_c1, 1.0f, GENTRACK_ERR_CFG_PSO_COEFFS); /* 1 + 2.05 <= 4 */
-    EXPECT(pso_c2, NAN, GENTRACK_ERR_CFG_PSO_COEFFS);
-    EXPECT(lambda_p, 0.9f, GENTRACK_ERR_CFG_COST_WEIGHTS);
-    EXPECT(lambda_h, INFINITY, GENTRACK_ERR_CFG_COST_WEIGHTS);
-    EXPECT(sigma_u, 0.2f, GENTRACK_ERR_CFG_MOTION_COST);
+    EXPECT(box_noise, -0.1f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(velocity_noise, NAN, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(max_speed, INFINITY, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(noise_share, 0.9f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(fitness_history_weight, 0.9f, GENTRACK_ERR_CFG_PSO_WEIGHTS);
+    EXPECT(fitness_social_weight, -0.2f, GENTRACK_ERR_CFG_PSO_WEIGHTS);
+    EXPECT(fitness_appearance_weight, NAN, GENTRACK_ERR_CFG_FITNESS_WEIGHTS);
+    EXPECT(fitness_motion_range, 0.0f, GENTRACK_ERR_CFG_FITNESS_WEIGHTS);
+    EXPECT(social_position_weight, 0.2f, GENTRACK_ERR_CFG_SOCIAL);
+    EXPECT(neighbour_radius, -1.0f, GENTRACK_ERR_CFG_SOCIAL);
+    EXPECT(pso_cognitive, 1.0f, GENTRACK_ERR_CFG_PSO_COEFFS); /* 1 + 2.05 <= 4 */
+    EXPECT(pso_social, NAN, GENTRACK_ERR_CFG_PSO_COEFFS);
+    EXPECT(cost_motion_weight, 0.9f, GENTRACK_ERR_CFG_COST_WEIGHTS);
+    EXPECT(cost_penalty_weight, INFINITY, GENTRACK_ERR_CFG_COST_WEIGHTS);
+    EXPECT(cost_iou_weight, 0.2f, GENTRACK_ERR_CFG_MOTION_COST);
     EXPECT(iou_height_weight, 1.5f, GENTRACK_ERR_CFG_MOTION_COST);
     EXPECT(cost_ceiling, 0.0f, GENTRACK_ERR_CFG_COST_CEILING);
     EXPECT(cost_ceiling, 1.01f, GENTRACK_ERR_CFG_COST_CEILING);
     EXPECT(cost_ceiling, NAN, GENTRACK_ERR_CFG_COST_CEILING);
-    EXPECT(rho_re, 2.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
-    EXPECT(eta, 1.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
-    EXPECT(delta_d, -1.5f, GENTRACK_ERR_CFG_WEAK_UPDATE);
-    EXPECT(sigma_g, NAN, GENTRACK_ERR_CFG_WEAK_UPDATE);
-    EXPECT(tau_v, -1.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(recovery_threshold, 2.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(penalty_onset, 1.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(neighbour_follow_cosine, -1.5f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(global_best_trust, NAN, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(coast_min_speed, -1.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
     EXPECT(entrance_penalty, -0.5f, GENTRACK_ERR_CFG_WEAK_UPDATE);
     EXPECT(grid_inflate, -0.1f, GENTRACK_ERR_CFG_GRID_INFLATE);
     EXPECT(grid_inflate, 5.0f, GENTRACK_ERR_CFG_GRID_INFLATE);
-    EXPECT(lambda_D, 1.0f, GENTRACK_ERR_CFG_MASK_RADIUS);
-    EXPECT(lambda_D, INFINITY, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(pair_radius, 1.0f, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(pair_radius, INFINITY, GENTRACK_ERR_CFG_MASK_RADIUS);
     EXPECT(birth_confidence, 1.5f, GENTRACK_ERR_CFG_LIFECYCLE);
     EXPECT(report_penalty, NAN, GENTRACK_ERR_CFG_LIFECYCLE);
     EXPECT(n_entrances, GENTRACK_MAX_ENTRANCES + 1, GENTRACK_ERR_CFG_ENTRANCES);
+}
+
+/* Finite is not enough: a gain of 3e38 makes particles, then weak tracks,
+ * infinite, and a PSO coefficient of 3e38 makes every cost NaN. Every
+ * weight has an upper bound where the arithmetic stays finite (issue 11);
+ * the bound itself is accepted. */
+static void test_weight_upper_bounds(void **state)
+{
+    (void)state;
+    EXPECT(box_noise, 3e38f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(box_noise, 10.5f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT_VALID(box_noise, 10.0f);
+    EXPECT(velocity_noise, 11.0f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(box_noise_bound, 11.0f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(velocity_noise_bound, 3e38f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT(max_speed, 1001.0f, GENTRACK_ERR_CFG_SAMPLING);
+    EXPECT_VALID(max_speed, 1000.0f);
+    EXPECT(pso_cognitive, 3e38f, GENTRACK_ERR_CFG_PSO_COEFFS);
+    EXPECT(pso_social, 10.5f, GENTRACK_ERR_CFG_PSO_COEFFS);
+    EXPECT_VALID(pso_social, 10.0f);
+    EXPECT(fitness_motion_range, 101.0f, GENTRACK_ERR_CFG_FITNESS_WEIGHTS);
+    EXPECT(neighbour_radius, 3e38f, GENTRACK_ERR_CFG_SOCIAL);
+    EXPECT(penalty_onset, 1001.0f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(coast_min_speed, 2e6f, GENTRACK_ERR_CFG_WEAK_UPDATE);
+    EXPECT(pair_radius, 101.0f, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT_VALID(pair_radius, 100.0f);
 }
 
 static void test_entrances(void **state)
@@ -233,13 +261,13 @@ static void test_sum_tolerance(void **state)
 {
     gentrack_config c = base();
     (void)state;
-    c.lambda_p = 0.7f;
-    c.lambda_d = 0.2f;
-    c.lambda_h = 0.1f;
+    c.cost_motion_weight = 0.7f;
+    c.cost_confidence_weight = 0.2f;
+    c.cost_penalty_weight = 0.1f;
     assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
-    c.lambda_h = 0.10005f; /* within 1e-4 */
+    c.cost_penalty_weight = 0.10005f; /* within 1e-4 */
     assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
-    c.lambda_h = 0.102f;
+    c.cost_penalty_weight = 0.102f;
     assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_COST_WEIGHTS);
 }
 
@@ -273,6 +301,7 @@ int main(void)
         cmocka_unit_test(test_solver_side),
         cmocka_unit_test(test_defaults_valid),   cmocka_unit_test(test_defaults_sum_to_one),
         cmocka_unit_test(test_capacities),       cmocka_unit_test(test_weights),
+        cmocka_unit_test(test_weight_upper_bounds),
         cmocka_unit_test(test_time_and_motion),
         cmocka_unit_test(test_entrances),        cmocka_unit_test(test_sum_tolerance),
         cmocka_unit_test(test_strerror),         cmocka_unit_test(test_version),

@@ -330,7 +330,7 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
         assert_true(isfinite(k->w) && isfinite(k->h));
         assert_true(isfinite(k->vx) && isfinite(k->vy) && isfinite(k->vw) && isfinite(k->vh));
         assert_true(k->penalty >= 0.0f && k->penalty <= 1.0f);
-        assert_true(k->age >= 0.0f && k->age <= (float)cfg->max_age);
+        assert_true(k->age >= 0.0f && k->age <= (float)ceil(cfg->weak_max_age_s * cfg->frame_rate));
         assert_true(k->hits >= 1);
         assert_int_equal(k->reserved_, 0);
         /* weak tracks: reported while the penalty is below report_penalty or
@@ -357,8 +357,8 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
             fail_msg("track %u has kind %u", (unsigned)k->id, (unsigned)k->kind);
         }
         /* velocities are clamped to +-vmax x size per frame */
-        assert_true(fabsf(k->vx) <= cfg->vmax * k->w * 1.0001f && fabsf(k->vw) <= cfg->vmax * k->w * 1.0001f);
-        assert_true(fabsf(k->vy) <= cfg->vmax * k->h * 1.0001f && fabsf(k->vh) <= cfg->vmax * k->h * 1.0001f);
+        assert_true(fabsf(k->vx) <= cfg->max_speed / cfg->frame_rate * k->w * 1.0001f && fabsf(k->vw) <= cfg->max_speed / cfg->frame_rate * k->w * 1.0001f);
+        assert_true(fabsf(k->vy) <= cfg->max_speed / cfg->frame_rate * k->h * 1.0001f && fabsf(k->vh) <= cfg->max_speed / cfg->frame_rate * k->h * 1.0001f);
         if (k->kind == GENTRACK_TRACK_WEAK) {
             const gentrack_track *o = find_prev(tb, k->id);
             assert_int_equal(k->det_index, -1);
@@ -397,7 +397,7 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
                 pv = (double)o->y + 0.5 * o->h + o->vy;
                 du = (double)d->x + 0.5 * d->w - pu;
                 dv = (double)d->y + 0.5 * d->h - pv;
-                r = cfg->lambda_D * sqrt((double)d->w * d->w + (double)d->h * d->h);
+                r = cfg->pair_radius * sqrt((double)d->w * d->w + (double)d->h * d->h);
                 assert_true(sqrt(du * du + dv * dv) <= r * 1.0001 + 1e-3);
             }
         }
@@ -1814,7 +1814,7 @@ static void test_config_variants(void **state)
         case 1: /* long tentative stage, short life, eq.10 age removal */
             cfg.confirm_hits = 3;
             set_coast_frames(&cfg, 5);
-            cfg.max_age = 3;
+            cfg.weak_max_age_s = 0.1f; /* 3 frames at 30 fps */
             break;
         case 2: /* every capacity tight */
             cfg.max_targets = 10;

@@ -181,7 +181,7 @@ static void test_set_config(void **state)
     c2.id_stride = 2;
     assert_int_equal(gentrack_set_config(trk, &c2), GENTRACK_ERR_CFG_LAYOUT);
     c2 = cfg;
-    c2.lambda_x = 0.9f; /* lambda_x + lambda_v != 1 */
+    c2.noise_share = 0.9f; /* lambda_x + lambda_v != 1 */
     assert_int_equal(gentrack_set_config(trk, &c2), GENTRACK_ERR_CFG_SAMPLING);
     assert_int_equal(gentrack_set_config(trk, NULL), GENTRACK_ERR_NULL);
     assert_int_equal(gentrack_check(trk), GENTRACK_OK);

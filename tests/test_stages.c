@@ -83,7 +83,7 @@ static int fx_setup(void **state)
      * change of a default does not silently change what is tested */
     f->cfg.history_len = FX_H;
     f->cfg.regression_window = 8;
-    f->cfg.max_age = 30;
+    f->cfg.weak_max_age_s = 1.0f; /* d_max = 30 frames at 30 fps */
     f->cfg.max_coast_s = 1.0f; /* 30 frames at the pinned 30 fps */
     f->cfg.frame_rate = 30.0f;
     /* the paper's form: velocity regression, eq.8-9 coasting, no size gate,
@@ -94,28 +94,28 @@ static int fx_setup(void **state)
     f->cfg.coast_spread = 0.0f;
     f->cfg.report_coast_s = 0.0f;
     f->cfg.confirm_hits = 2;
-    f->cfg.eps_x = 0.05f;
-    f->cfg.eps_v = 0.02f;
-    f->cfg.lambda_x = 0.5f;
-    f->cfg.lambda_v = 0.5f;
-    f->cfg.umax_x = 1.0f;
-    f->cfg.umax_v = 1.0f;
-    f->cfg.vmax = 0.25f;
-    f->cfg.sigma_h = 0.5f;
-    f->cfg.sigma_p = 0.3f;
-    f->cfg.sigma_i = 0.2f;
-    f->cfg.motion_norm = 1.0f;
-    f->cfg.xi_p = 0.7f;
-    f->cfg.xi_v = 0.3f;
-    f->cfg.nei_radius = 1.0f;
-    f->cfg.pso_c1 = 2.05f;
-    f->cfg.pso_c2 = 2.05f;
-    f->cfg.rho_re = 0.5f;
-    f->cfg.eta = 1.5f;
+    f->cfg.box_noise = 0.05f;
+    f->cfg.velocity_noise = 0.02f;
+    f->cfg.noise_share = 0.5f;
+    f->cfg.velocity_share = 0.5f;
+    f->cfg.box_noise_bound = 1.0f;
+    f->cfg.velocity_noise_bound = 1.0f;
+    f->cfg.max_speed = 7.5f; /* 0.25 box per frame at 30 fps */
+    f->cfg.fitness_history_weight = 0.5f;
+    f->cfg.fitness_personal_weight = 0.3f;
+    f->cfg.fitness_social_weight = 0.2f;
+    f->cfg.fitness_motion_range = 1.0f;
+    f->cfg.social_position_weight = 0.7f;
+    f->cfg.social_velocity_weight = 0.3f;
+    f->cfg.neighbour_radius = 1.0f;
+    f->cfg.pso_cognitive = 2.05f;
+    f->cfg.pso_social = 2.05f;
+    f->cfg.recovery_threshold = 0.5f;
+    f->cfg.penalty_onset = 1.5f;
     f->cfg.entrance_penalty = 0.0f;
-    f->cfg.delta_d = 0.8f;
-    f->cfg.sigma_g = 0.3f;
-    f->cfg.tau_v = 0.5f;
+    f->cfg.neighbour_follow_cosine = 0.8f;
+    f->cfg.global_best_trust = 0.3f;
+    f->cfg.coast_min_speed = 15.0f; /* 0.5 px per frame at 30 fps */
     f->cfg.birth_confidence = 0.6f;
     f->cfg.n_entrances = 0;
     if (gentrack_config_validate(&f->cfg) != GENTRACK_OK) {
@@ -373,9 +373,9 @@ static double social_ref(const gentrack_config *cfg, const gentrack_tracks *tr, 
                          const double x[4], const uint16_t *nei, uint32_t n)
 {
     const gentrack_box *me = &tr->box[t];
-    const double eps2 = 2.0 * cfg->nei_radius * diag_ref(me);
-    const double vmu = (double)cfg->vmax * me->w + (double)cfg->umax_v * me->w;
-    const double vmv = (double)cfg->vmax * me->h + (double)cfg->umax_v * me->h;
+    const double eps2 = 2.0 * cfg->neighbour_radius * diag_ref(me);
+    const double vmu = (double)cfg->max_speed / cfg->frame_rate * me->w + (double)cfg->velocity_noise_bound * me->w;
+    const double vmv = (double)cfg->max_speed / cfg->frame_rate * me->h + (double)cfg->velocity_noise_bound * me->h;
     const double vsmax = sqrt(vmu * vmu + vmv * vmv);
     const double pvu = x[0] - me->u, pvv = x[1] - me->v;
     double sp = 0.0, sv = 0.0;
@@ -389,7 +389,7 @@ static double social_ref(const gentrack_config *cfg, const gentrack_tracks *tr, 
         sp += (dp < eps2 ? dp : eps2) / eps2;
         sv += (dv < vsmax ? dv : vsmax) / vsmax;
     }
-    return (cfg->xi_p * sp + cfg->xi_v * sv) / n;
+    return (cfg->social_position_weight * sp + cfg->social_velocity_weight * sv) / n;
 }
 
 /* eq.2 motion-only (lambda_s = 0, lambda_m = 1) for particle s of track t,
@@ -398,7 +398,7 @@ static double fitness_ref(const gentrack_config *cfg, const gentrack_tracks *tr,
                           uint32_t t, uint32_t s, const gentrack_box *ref_h)
 {
     const uint32_t i = t * p->per_target + s;
-    const double d_om = cfg->motion_norm * diag_ref(&tr->box[t]);
+    const double d_om = cfg->fitness_motion_range * diag_ref(&tr->box[t]);
     double x[4], px[4], rh[4];
     int k;
     for (k = 0; k < 4; k++) {
@@ -409,8 +409,8 @@ static double fitness_ref(const gentrack_config *cfg, const gentrack_tracks *tr,
     rh[1] = ref_h->v;
     rh[2] = ref_h->w;
     rh[3] = ref_h->h;
-    return cfg->sigma_h * fm_ref(x, rh, d_om) + cfg->sigma_p * fm_ref(x, px, d_om) +
-           cfg->sigma_i * social_ref(cfg, tr, t, x, &tr->nei[t * GENTRACK_MAX_NEIGHBOURS], tr->n_nei[t]);
+    return cfg->fitness_history_weight * fm_ref(x, rh, d_om) + cfg->fitness_personal_weight * fm_ref(x, px, d_om) +
+           cfg->fitness_social_weight * social_ref(cfg, tr, t, x, &tr->nei[t * GENTRACK_MAX_NEIGHBOURS], tr->n_nei[t]);
 }
 
 static double overlap_ref(double c1, double l1, double c2, double l2)
@@ -433,13 +433,14 @@ static double motion_cost_ref(const gentrack_config *cfg, const gentrack_box *a,
     double cd = dist / (0.5 * (diag_ref(a) + diag_ref(b)));
     if (cd > 1.0)
         cd = 1.0;
-    return cfg->sigma_u * (1.0 - comb) + cfg->sigma_d * cd;
+    return cfg->cost_iou_weight * (1.0 - comb) + cfg->cost_distance_weight * cd;
 }
 
 /* eq.7 Delta_t with sigma = eta * max_age. */
 static double weak_delta_ref(const gentrack_config *cfg, uint32_t l, double f_g, double de)
 {
-    const double sigma = (double)cfg->eta * cfg->max_age;
+    /* sigma = eta d_max, d_max = weak_max_age_s in frames (rounded up) */
+    const double sigma = (double)cfg->penalty_onset * ceil((double)cfg->weak_max_age_s * cfg->frame_rate - 1e-3);
     return (1.0 - exp(-(double)l * l / (2.0 * sigma * sigma))) * (1.0 - f_g + de);
 }
 
@@ -455,15 +456,15 @@ static void test_clamp_velocity(void **state)
     float v[4];
     (void)state;
     gentrack_config_default(&cfg);
-    cfg.vmax = 0.25f;
-    cfg.umax_x = 0.5f;
-    cfg.umax_v = 2.0f;
+    cfg.max_speed = 7.5f; /* 0.25 box per frame at 30 fps */
+    cfg.box_noise_bound = 0.5f;
+    cfg.velocity_noise_bound = 2.0f;
     gentrack_motion_bounds_of(&cfg, &b, &mb);
     /* bounds scale with (w, h, w, h) */
-    assert_feq(mb.vmax[0], 10.0f);
-    assert_feq(mb.vmax[1], 20.0f);
-    assert_feq(mb.vmax[2], 10.0f);
-    assert_feq(mb.vmax[3], 20.0f);
+    assert_feq(mb.max_speed[0], 10.0f);
+    assert_feq(mb.max_speed[1], 20.0f);
+    assert_feq(mb.max_speed[2], 10.0f);
+    assert_feq(mb.max_speed[3], 20.0f);
     assert_feq(mb.ux[0], 20.0f);
     assert_feq(mb.ux[1], 40.0f);
     assert_feq(mb.uv[2], 80.0f);
@@ -518,20 +519,20 @@ static void test_sample_bounds_many_seeds(void **state)
     const float Vs[2][4] = {{3.0f, -2.0f, 0.5f, -1.0f}, {50.0f, -19.5f, -9.0f, 25.0f}};
     uint32_t seed, s, vi;
     int k;
-    cfg->eps_x = 0.2f;
-    cfg->eps_v = 0.1f;
-    cfg->lambda_x = 0.4f;
-    cfg->lambda_v = 0.6f;
+    cfg->box_noise = 0.2f;
+    cfg->velocity_noise = 0.1f;
+    cfg->noise_share = 0.4f;
+    cfg->velocity_share = 0.6f;
     for (vi = 0; vi < 2; vi++) {
         const float *V = Vs[vi];
         double lo[4], hi[4];
         for (k = 0; k < 4; k++) {
-            const double vm = cfg->vmax * (k % 2 ? X.h : X.w);
-            const double uv = cfg->umax_v * (k % 2 ? X.h : X.w);
-            const double ux = cfg->umax_x * (k % 2 ? X.h : X.w);
-            const double sx = (double)cfg->lambda_x * cfg->eps_x * ux;
-            lo[k] = cfg->lambda_v * clamp_ref(V[k] - cfg->eps_v * uv, vm) - sx - 1e-3;
-            hi[k] = cfg->lambda_v * clamp_ref(V[k] + cfg->eps_v * uv, vm) + sx + 1e-3;
+            const double vm = (double)(cfg->max_speed / cfg->frame_rate) * (k % 2 ? X.h : X.w);
+            const double uv = cfg->velocity_noise_bound * (k % 2 ? X.h : X.w);
+            const double ux = cfg->box_noise_bound * (k % 2 ? X.h : X.w);
+            const double sx = (double)cfg->noise_share * cfg->box_noise * ux;
+            lo[k] = cfg->velocity_share * clamp_ref(V[k] - cfg->velocity_noise * uv, vm) - sx - 1e-3;
+            hi[k] = cfg->velocity_share * clamp_ref(V[k] + cfg->velocity_noise * uv, vm) + sx + 1e-3;
         }
         for (seed = 0; seed < 300; seed++) {
             gentrack_lanes rng;
@@ -599,8 +600,8 @@ static void test_sample_velocity_bounds(void **state)
     double vmin[4] = {1e9, 1e9, 1e9, 1e9}, vmax_seen[4] = {-1e9, -1e9, -1e9, -1e9};
     uint32_t seed, s, clamped = 0;
     int k;
-    cfg->eps_x = 0.0f;
-    cfg->eps_v = 0.1f;
+    cfg->box_noise = 0.0f;
+    cfg->velocity_noise = 0.1f;
     for (seed = 0; seed < 300; seed++) {
         gentrack_lanes rng;
         gentrack_lanes_seed(&rng, 77u * seed + 5u, 1u);
@@ -609,9 +610,9 @@ static void test_sample_velocity_bounds(void **state)
             const float base[4] = {X.u, X.v, X.w, X.h};
             for (k = 0; k < 4; k++) {
                 const double sz = k % 2 ? X.h : X.w;
-                const double vs = ((double)f->p.x[k][s] - base[k]) / cfg->lambda_v;
-                const double vm = cfg->vmax * sz;
-                assert_true(fabs(vs - V[k]) <= cfg->eps_v * cfg->umax_v * sz + 1e-3);
+                const double vs = ((double)f->p.x[k][s] - base[k]) / cfg->velocity_share;
+                const double vm = (double)(cfg->max_speed / cfg->frame_rate) * sz;
+                assert_true(fabs(vs - V[k]) <= cfg->velocity_noise * cfg->velocity_noise_bound * sz + 1e-3);
                 assert_true(fabs(vs) <= vm + 1e-3);
                 if (fabs(fabs(vs) - vm) <= 1e-3)
                     clamped++;
@@ -622,7 +623,7 @@ static void test_sample_velocity_bounds(void **state)
     }
     /* the exploration really explores, and the clamp was exercised */
     for (k = 0; k < 2; k++)
-        assert_true(vmax_seen[k] - vmin[k] > cfg->eps_v * cfg->umax_v * (k % 2 ? X.h : X.w));
+        assert_true(vmax_seen[k] - vmin[k] > cfg->velocity_noise * cfg->velocity_noise_bound * (k % 2 ? X.h : X.w));
     assert_true(clamped > 0);
 }
 
@@ -637,8 +638,8 @@ static void test_sample_state_bounds(void **state)
     double spread = 0.0;
     uint32_t seed, s;
     int k;
-    cfg->eps_x = 0.3f;
-    cfg->eps_v = 0.0f;
+    cfg->box_noise = 0.3f;
+    cfg->velocity_noise = 0.0f;
     for (seed = 0; seed < 300; seed++) {
         gentrack_lanes rng;
         gentrack_lanes_seed(&rng, 0xabcdefu + seed, 3u);
@@ -647,9 +648,9 @@ static void test_sample_state_bounds(void **state)
             const float base[4] = {X.u, X.v, X.w, X.h};
             for (k = 0; k < 4; k++) {
                 const double sz = k % 2 ? X.h : X.w;
-                const double vs = clamp_ref(V[k], cfg->vmax * sz);
-                const double r = (double)f->p.x[k][s] - base[k] - cfg->lambda_v * vs;
-                assert_true(fabs(r) <= (double)cfg->lambda_x * cfg->eps_x * cfg->umax_x * sz + 1e-3);
+                const double vs = clamp_ref(V[k], (double)(cfg->max_speed / cfg->frame_rate) * sz);
+                const double r = (double)f->p.x[k][s] - base[k] - cfg->velocity_share * vs;
+                assert_true(fabs(r) <= (double)cfg->noise_share * cfg->box_noise * cfg->box_noise_bound * sz + 1e-3);
                 spread = fmax(spread, fabs(r));
             }
         }
@@ -666,10 +667,10 @@ static void test_sample_zero_exploration(void **state)
     const float V[4] = {100.0f, -100.0f, 0.5f, NAN};
     gentrack_lanes rng;
     uint32_t s;
-    cfg->eps_x = 0.0f;
-    cfg->eps_v = 0.0f;
-    cfg->lambda_x = 0.5f;
-    cfg->lambda_v = 0.5f;
+    cfg->box_noise = 0.0f;
+    cfg->velocity_noise = 0.0f;
+    cfg->noise_share = 0.5f;
+    cfg->velocity_share = 0.5f;
     gentrack_lanes_seed(&rng, 42u, 0u);
     gentrack_sample_particles(cfg, &rng, &X, V, &f->p, 2, 1.0f);
     /* V^max = 0.25 * (40, 80, 40, 80): clamp(V) = (10, -20, 0.5, 0) */
@@ -690,8 +691,8 @@ static void test_sample_min_side(void **state)
     const gentrack_box X = box(50.0f, 50.0f, 1.5f, 1.2f);
     const float V[4] = {0.0f, 0.0f, -10.0f, -10.0f};
     uint32_t seed, s, at_floor = 0;
-    cfg->eps_x = 1.0f;
-    cfg->eps_v = 1.0f;
+    cfg->box_noise = 1.0f;
+    cfg->velocity_noise = 1.0f;
     for (seed = 0; seed < 100; seed++) {
         gentrack_lanes rng;
         gentrack_lanes_seed(&rng, seed, 9u);
@@ -715,8 +716,8 @@ static void test_sample_deterministic(void **state)
     float first[4][FX_S];
     gentrack_lanes r1, r2, r3;
     int k, differs = 0;
-    cfg->eps_x = 0.2f;
-    cfg->eps_v = 0.1f;
+    cfg->box_noise = 0.2f;
+    cfg->velocity_noise = 0.1f;
     gentrack_lanes_seed(&r1, 2024u, 0u);
     gentrack_sample_particles(cfg, &r1, &X, V, &f->p, 0, 1.0f);
     for (k = 0; k < 4; k++)
@@ -817,7 +818,7 @@ static void test_find_neighbours_hand(void **state)
     fixture *f = *state;
     gentrack_tracks *tr = &f->tr;
     uint32_t k;
-    f->cfg.nei_radius = 1.0f;
+    f->cfg.neighbour_radius = 1.0f;
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);  /* 0: the target */
     add_track(f, 2, box(130, 141, 30, 40), 1, GENTRACK_TRACK_STRONG);  /* 1: d = 50.6: outside */
     add_track(f, 3, box(110, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);  /* 2: d = 10 */
@@ -851,7 +852,7 @@ static void test_find_neighbours_reference(void **state)
     gentrack_tracks *tr = &f->tr;
     uint64_t rs = 12345;
     int scene, full_lists = 0;
-    f->cfg.nei_radius = 1.5f;
+    f->cfg.neighbour_radius = 1.5f;
     for (scene = 0; scene < 200; scene++) {
         uint32_t i, j;
         tr->n = 0;
@@ -863,7 +864,7 @@ static void test_find_neighbours_reference(void **state)
                       1, GENTRACK_TRACK_STRONG);
         gentrack_find_neighbours(&f->cfg, tr);
         for (i = 0; i < tr->n; i++) {
-            const double eps = f->cfg.nei_radius * diag_ref(&tr->box[i]);
+            const double eps = f->cfg.neighbour_radius * diag_ref(&tr->box[i]);
             uint32_t cand[FX_T], nc = 0, a, b, want_n, ambiguous = 0;
             double dist[FX_T] = {0};
             for (j = 0; j < tr->n; j++) {
@@ -914,7 +915,7 @@ static void test_find_neighbours_same_as_all_pairs(void **state)
     gentrack_tracks *tr = &f->tr;
     uint64_t rs = 777;
     int scene, ties = 0;
-    f->cfg.nei_radius = 2.0f;
+    f->cfg.neighbour_radius = 2.0f;
     for (scene = 0; scene < 2000; scene++) {
         uint32_t i, j, k;
         tr->n = 0;
@@ -936,7 +937,7 @@ static void test_find_neighbours_same_as_all_pairs(void **state)
         gentrack_find_neighbours(&f->cfg, tr);
         for (i = 0; i < tr->n; i++) {
             const gentrack_box *a = &tr->box[i];
-            const float eps = f->cfg.nei_radius * gentrack_box_diag(a);
+            const float eps = f->cfg.neighbour_radius * gentrack_box_diag(a);
             float best[GENTRACK_MAX_NEIGHBOURS];
             uint32_t want[GENTRACK_MAX_NEIGHBOURS], n = 0;
             for (j = 0; j < tr->n; j++) {
@@ -971,9 +972,9 @@ static void pso_ctx_motion_only(fixture *f, gentrack_pso_ctx *c)
     c->tr = &f->tr;
     c->p = &f->p;
     c->desc_len = 0;
-    c->lambda_s = 0.0f;
-    c->lambda_m = 1.0f;
-    c->chi = gentrack_pso_constriction(f->cfg.pso_c1, f->cfg.pso_c2);
+    c->fitness_appearance_weight = 0.0f;
+    c->fitness_motion_weight = 1.0f;
+    c->chi = gentrack_pso_constriction(f->cfg.pso_cognitive, f->cfg.pso_social);
     c->steps = 1.0f;
 }
 
@@ -988,9 +989,9 @@ static void test_fitness_social_hand(void **state)
     const float x2[4] = {100.0f, 100.0f, 30.0f, 40.0f}; /* at X_{t-1} */
     uint32_t nei[2];
     double want;
-    assert_near(f->cfg.xi_p, 0.7, 1e-7);
-    assert_near(f->cfg.vmax, 0.25, 1e-7);
-    assert_near(f->cfg.umax_v, 1.0, 1e-7);
+    assert_near(f->cfg.social_position_weight, 0.7, 1e-7);
+    assert_near(f->cfg.max_speed / f->cfg.frame_rate, 0.25, 1e-7);
+    assert_near(f->cfg.velocity_noise_bound, 1.0, 1e-7);
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
     add_track(f, 2, box(130, 140, 30, 40), 1, GENTRACK_TRACK_STRONG);
     add_track(f, 3, box(70, 60, 20, 20), 1, GENTRACK_TRACK_STRONG);
@@ -1365,9 +1366,9 @@ static void test_pair_cost_terms(void **state)
     assert_near(gentrack_motion_cost(cfg, &det, &det), 0.0, 1e-6);
     assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 1.0f, 0.0f), 0.0, 1e-6);
     /* the confidence and penalty terms add exactly */
-    assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 0.4f, 0.0f), cfg->lambda_d * 0.6, 1e-6);
-    assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 1.0f, 0.3f), cfg->lambda_h * 0.3, 1e-6);
-    assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 0.0f, 1.0f), cfg->lambda_d + cfg->lambda_h, 1e-6);
+    assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 0.4f, 0.0f), cfg->cost_confidence_weight * 0.6, 1e-6);
+    assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 1.0f, 0.3f), cfg->cost_penalty_weight * 0.3, 1e-6);
+    assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 0.0f, 1.0f), cfg->cost_confidence_weight + cfg->cost_penalty_weight, 1e-6);
 
     /* spread particles: lambda_p * mean C_m + the two terms */
     put_particle(f, 1, 0, box(210, 150, 40, 90));
@@ -1381,16 +1382,16 @@ static void test_pair_cost_terms(void **state)
         mean += motion_cost_ref(cfg, &b, &det) / 5.0;
     }
     assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 0.7f, 0.2f),
-                cfg->lambda_p * mean + cfg->lambda_d * (1.0 - 0.7) + cfg->lambda_h * 0.2, 1e-5);
+                cfg->cost_motion_weight * mean + cfg->cost_confidence_weight * (1.0 - 0.7) + cfg->cost_penalty_weight * 0.2, 1e-5);
     {
         const gentrack_box far = box(400, 400, 40, 90);
-        assert_near(gentrack_motion_cost(cfg, &far, &det), cfg->sigma_u + cfg->sigma_d, 1e-6);
+        assert_near(gentrack_motion_cost(cfg, &far, &det), cfg->cost_iou_weight + cfg->cost_distance_weight, 1e-6);
     }
     /* track 0's particles are not read for track 1 */
     for (s = 0; s < 5; s++)
         put_particle(f, 0, s, box(NAN, NAN, NAN, NAN));
     assert_near(gentrack_pair_cost(cfg, &f->p, 1, &det, 0.7f, 0.2f),
-                cfg->lambda_p * mean + cfg->lambda_d * (1.0 - 0.7) + cfg->lambda_h * 0.2, 1e-5);
+                cfg->cost_motion_weight * mean + cfg->cost_confidence_weight * (1.0 - 0.7) + cfg->cost_penalty_weight * 0.2, 1e-5);
 }
 
 /* eq.6 by hand: particle (110, 100, 20, 40), detection (100, 100, 20, 40):
@@ -1403,7 +1404,7 @@ static void test_motion_cost_hand_and_reference(void **state)
     uint64_t rs = 2718;
     int it;
     double comb = (1.0 - cfg->iou_height_weight) / 3.0 + cfg->iou_height_weight;
-    assert_near(gentrack_motion_cost(cfg, &a, &b), cfg->sigma_u * (1.0 - comb) + cfg->sigma_d * 10.0 / sqrt(2000.0),
+    assert_near(gentrack_motion_cost(cfg, &a, &b), cfg->cost_iou_weight * (1.0 - comb) + cfg->cost_distance_weight * 10.0 / sqrt(2000.0),
                 1e-6);
     for (it = 0; it < 2000; it++) {
         const gentrack_box p = box(sm_range(&rs, 0, 300), sm_range(&rs, 0, 300), sm_range(&rs, 1, 120),
@@ -1414,8 +1415,8 @@ static void test_motion_cost_hand_and_reference(void **state)
                                             sm_range(&rs, 1, 120));
         float c;
         cfg->iou_height_weight = (float)(it % 5) * 0.25f;
-        cfg->sigma_u = (float)(it % 4) * 0.25f;
-        cfg->sigma_d = 1.0f - cfg->sigma_u;
+        cfg->cost_iou_weight = (float)(it % 4) * 0.25f;
+        cfg->cost_distance_weight = 1.0f - cfg->cost_iou_weight;
         c = gentrack_motion_cost(cfg, &p, &d);
         assert_true(c >= 0.0f && c <= 1.0f);
         assert_near(c, motion_cost_ref(cfg, &p, &d), 1e-5);
@@ -1438,11 +1439,11 @@ static void test_pair_cost_reference(void **state)
         const float conf = sm_range(&rs, 0, 1), pen = sm_range(&rs, 0, 1);
         double mean = 0.0, want;
         uint32_t s;
-        cfg->lambda_p = sm_range(&rs, 0, 1);
-        cfg->lambda_d = (1.0f - cfg->lambda_p) * sm_range(&rs, 0, 1);
-        cfg->lambda_h = 1.0f - cfg->lambda_p - cfg->lambda_d;
-        cfg->sigma_u = sm_range(&rs, 0, 1);
-        cfg->sigma_d = 1.0f - cfg->sigma_u;
+        cfg->cost_motion_weight = sm_range(&rs, 0, 1);
+        cfg->cost_confidence_weight = (1.0f - cfg->cost_motion_weight) * sm_range(&rs, 0, 1);
+        cfg->cost_penalty_weight = 1.0f - cfg->cost_motion_weight - cfg->cost_confidence_weight;
+        cfg->cost_iou_weight = sm_range(&rs, 0, 1);
+        cfg->cost_distance_weight = 1.0f - cfg->cost_iou_weight;
         cfg->iou_height_weight = sm_range(&rs, 0, 1);
         f->p.per_target = S;
         for (s = 0; s < S; s++) {
@@ -1452,7 +1453,7 @@ static void test_pair_cost_reference(void **state)
             put_particle(f, 2, s, b);
             mean += motion_cost_ref(cfg, &b, &det) / S;
         }
-        want = cfg->lambda_p * mean + cfg->lambda_d * (1.0 - conf) + cfg->lambda_h * pen;
+        want = cfg->cost_motion_weight * mean + cfg->cost_confidence_weight * (1.0 - conf) + cfg->cost_penalty_weight * pen;
         assert_near(gentrack_pair_cost(cfg, &f->p, 2, &det, conf, pen), want, 1e-5);
     }
 }
@@ -1470,9 +1471,9 @@ static void test_pair_cost_kernel_precision(void **state)
     uint64_t rs = 4711;
     double worst = 0.0, worst_u = 0.0, worst_geo = 0.0;
     int it;
-    cfg->lambda_p = 1.0f;
-    cfg->lambda_d = 0.0f;
-    cfg->lambda_h = 0.0f;
+    cfg->cost_motion_weight = 1.0f;
+    cfg->cost_confidence_weight = 0.0f;
+    cfg->cost_penalty_weight = 0.0f;
     cfg->iou_height_weight = 0.3f;
     f->p.per_target = 1;
     for (it = 0; it < 20000; it++) {
@@ -1506,7 +1507,7 @@ static void test_pair_valid(void **state)
     gentrack_config *cfg = &f->cfg;
     const gentrack_box det = box(100, 200, 3, 4); /* diagonal 5 */
     gentrack_box t;
-    cfg->lambda_D = 2.0f;                         /* radius 10 */
+    cfg->pair_radius = 2.0f;                         /* radius 10 */
     t = box(106, 208, 30, 40);                    /* distance exactly 10 */
     assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 1);
     t = box(94, 192, 1, 1);
@@ -1523,9 +1524,9 @@ static void test_pair_valid(void **state)
     /* the radius follows the detection's size, not the track's */
     t = box(100, 215, 1000, 1000);
     assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 0);
-    cfg->lambda_D = 3.0f; /* radius 15 */
+    cfg->pair_radius = 3.0f; /* radius 15 */
     assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 1);
-    cfg->lambda_D = 2.0f;
+    cfg->pair_radius = 2.0f;
 
     /* invalid boxes are never valid pairs */
     t = box(NAN, 200, 30, 40);
@@ -1560,7 +1561,7 @@ static void test_pair_valid_no_overflow(void **state)
     const gentrack_box tiny = box(0, 0, 1e-30f, 1e-30f); /* radius 2.1e-30 */
     const gentrack_box off_tiny = box(1e-25f, 0, 1, 1);   /* 47000x the radius */
     const gentrack_box on_tiny = box(1e-30f, 0, 1, 1);    /* inside */
-    cfg->lambda_D = 1.5f;
+    cfg->pair_radius = 1.5f;
     assert_int_equal(gentrack_pair_valid(cfg, &near_t, &det), 1);
     assert_int_equal(gentrack_pair_valid(cfg, &on_tiny, &tiny), 1);
     assert_int_equal(gentrack_pair_valid(cfg, &far_t, &det), 0);
@@ -1577,7 +1578,7 @@ static void test_recovery_trust(void **state)
     gentrack_config cfg;
     (void)state;
     gentrack_config_default(&cfg);
-    cfg.rho_re = 0.5f;
+    cfg.recovery_threshold = 0.5f;
     /* no strong neighbour: 1 whatever f_g */
     assert_feq(gentrack_recovery_trust(&cfg, 0, 0.0f, 0.0f), 1.0f);
     assert_feq(gentrack_recovery_trust(&cfg, 0, 0.99f, 0.0f), 1.0f);
@@ -1589,10 +1590,10 @@ static void test_recovery_trust(void **state)
     assert_feq(gentrack_recovery_trust(&cfg, 1, 0.75f, 0.25f), 0.0f);    /* 0.5 - 0.75 + 0.25 */
     assert_feq(gentrack_recovery_trust(&cfg, 1, 0.8f, 0.5f), 1.0f);      /* entrance flips it */
     assert_feq(gentrack_recovery_trust(&cfg, 1, 0.75f, 0.125f), -1.0f);
-    cfg.rho_re = 0.0f;
+    cfg.recovery_threshold = 0.0f;
     assert_feq(gentrack_recovery_trust(&cfg, 1, 0.0f, 0.0f), 0.0f);
     assert_feq(gentrack_recovery_trust(&cfg, 1, 0.25f, 0.0f), -1.0f);
-    cfg.rho_re = 1.0f;
+    cfg.recovery_threshold = 1.0f;
     assert_feq(gentrack_recovery_trust(&cfg, 1, 1.0f, 0.0f), 0.0f);
     assert_feq(gentrack_recovery_trust(&cfg, 1, 0.999f, 0.0f), 1.0f);
 }
@@ -1606,8 +1607,8 @@ static void test_weak_delta(void **state)
     uint32_t l;
     (void)state;
     gentrack_config_default(&cfg);
-    cfg.eta = 1.5f;
-    cfg.max_age = 30; /* sigma = 45 */
+    cfg.penalty_onset = 1.5f;
+    cfg.weak_max_age_s = 1.0f; /* d_max 30 frames at 30 fps: sigma = 45 */
     /* hand value: l = 45 (= sigma): (1 - e^-0.5) * (1 - 0.4) */
     assert_near(gentrack_weak_delta(&cfg, 45, 0.4f, 0.0f), (1.0 - exp(-0.5)) * 0.6, 1e-6);
     /* l = 0: exactly 0 */
@@ -1624,8 +1625,8 @@ static void test_weak_delta(void **state)
             }
         }
     /* sigma follows eta and max_age */
-    cfg.eta = 2.0f;
-    cfg.max_age = 10;
+    cfg.penalty_onset = 2.0f;
+    cfg.weak_max_age_s = 10.0f / 30.0f; /* 10 frames */
     assert_near(gentrack_weak_delta(&cfg, 5, 0.0f, 0.0f), 1.0 - exp(-25.0 / 800.0), 1e-6);
     assert_near(gentrack_weak_delta(&cfg, 20, 0.5f, 0.1f), (1.0 - exp(-0.5)) * 0.6, 1e-6);
 }
@@ -1763,7 +1764,7 @@ static void test_update_unmatched_eq7(void **state)
         tr->gbest_fit[0] = 0.6f; /* the PSO would set it each frame */
         run_update(f);
         pen += dt;
-        age += dt * cfg->max_age;
+        age += dt * gentrack_weak_age_frames(cfg);
         assert_int_equal(tr->n, 1);
         assert_int_equal(tr->kind[0], GENTRACK_TRACK_WEAK);
         assert_int_equal(tr->unmatched[0], frame);
@@ -1783,7 +1784,7 @@ static void test_update_unmatched_eq7(void **state)
     run_update(f);
     assert_int_equal(tr->n, 1);
     assert_feq(tr->pen[0], 1.0f);
-    assert_near(tr->age[0], age + weak_delta_ref(cfg, 21, 0.0, 0.0) * cfg->max_age, 1e-5);
+    assert_near(tr->age[0], age + weak_delta_ref(cfg, 21, 0.0, 0.0) * gentrack_weak_age_frames(cfg), 1e-5);
 }
 
 /* eq.7 with a strong neighbour: zeta = sign(rho_re - f_g + Delta_e). */
@@ -1814,7 +1815,7 @@ static void test_update_trust_with_strong_neighbour(void **state)
         dt = weak_delta_ref(cfg, 3, fgs[c], 0.0);
         assert_int_equal(tr->unmatched[0], 3);
         assert_near(tr->pen[0], 0.1 + zetas[c] * dt, 1e-6);
-        assert_near(tr->age[0], 3.0 + zetas[c] * dt * cfg->max_age, 1e-5);
+        assert_near(tr->age[0], 3.0 + zetas[c] * dt * gentrack_weak_age_frames(cfg), 1e-5);
         /* already weak: no second LOST */
         assert_int_equal(count_events(f, 1, GENTRACK_EVENT_LOST), 0);
     }
@@ -1864,7 +1865,7 @@ static void test_update_trust_with_strong_neighbour(void **state)
         run_update(f);
         dt = weak_delta_ref(cfg, 3, fg, 0.25);
         assert_near(tr->pen[0], 0.1 + z * dt, 1e-6);
-        assert_near(tr->age[0], 3.0 + z * dt * cfg->max_age, 1e-5);
+        assert_near(tr->age[0], 3.0 + z * dt * gentrack_weak_age_frames(cfg), 1e-5);
     }
     /* a weak neighbour is no strong neighbour: zeta = 1 despite f_g = 0.9 */
     cfg->n_entrances = 0;
@@ -1913,7 +1914,7 @@ static void test_update_removal_and_compaction(void **state)
     add_det(f, box(101, 100, 30, 40), 0.9f);
     match(f, 3, 0);
     match(f, 0, 1);
-    assert_true(cfg->max_age == 30 && gentrack_coast_frames(cfg) == 30);
+    assert_true(gentrack_weak_age_frames(cfg) == 30 && gentrack_coast_frames(cfg) == 30);
     run_update(f);
 
     assert_int_equal(tr->n, 3);
@@ -1954,9 +1955,9 @@ static void test_update_age_limit(void **state)
     gentrack_tracks *tr = &f->tr;
     gentrack_config *cfg = &f->cfg;
     double dt;
-    cfg->max_age = 10;
+    cfg->weak_max_age_s = 10.0f / 30.0f; /* 10 frames */
     cfg->max_coast_s = 100.0f / 30.0f;
-    cfg->eta = 1.5f;
+    cfg->penalty_onset = 1.5f;
     dt = weak_delta_ref(cfg, 1, 0.0, 0.0); /* 1 - exp(-1/450) */
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
     add_track(f, 2, box(300, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
@@ -2005,7 +2006,7 @@ static void test_update_eq8_neighbours(void **state)
     match(f, 2, 1);
     match(f, 3, 2);
     /* cos((2, 0.2), (5, 1)) = 10.2 / (2.0100 * 5.0990) = 0.995 >= delta_d 0.8 */
-    assert_true(f->cfg.delta_d <= 0.99f);
+    assert_true(f->cfg.neighbour_follow_cosine <= 0.99f);
     run_update(f);
     assert_box_eq(tr->box[0], box(105, 101, 30, 40));
     assert_box_eq(tr->box[4], box(155, 105, 30, 40));
@@ -2028,8 +2029,8 @@ static void test_update_eq8_cosine_below_threshold(void **state)
     add_det(f, box(140, 105, 30, 40), 0.9f); /* displacement (0, 5): cosine 0 */
     match(f, 1, 0);
     run_update(f);
-    assert_near(tr->box[0].u, (1.0 - cfg->sigma_g) * (100.0 + 3.0) + cfg->sigma_g * 110.0, 1e-4);
-    assert_near(tr->box[0].v, (1.0 - cfg->sigma_g) * (100.0 + 0.0) + cfg->sigma_g * 90.0, 1e-4);
+    assert_near(tr->box[0].u, (1.0 - cfg->global_best_trust) * (100.0 + 3.0) + cfg->global_best_trust * 110.0, 1e-4);
+    assert_near(tr->box[0].v, (1.0 - cfg->global_best_trust) * (100.0 + 0.0) + cfg->global_best_trust * 90.0, 1e-4);
     assert_feq(tr->box[0].w, 30.0f);
     assert_feq(tr->box[0].h, 40.0f);
 }
@@ -2041,7 +2042,7 @@ static void test_update_eq9_no_neighbours(void **state)
     fixture *f = *state;
     gentrack_tracks *tr = &f->tr;
     gentrack_config *cfg = &f->cfg;
-    cfg->sigma_g = 0.3f;
+    cfg->global_best_trust = 0.3f;
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
     tr->vel[0] = 4.0f;
     tr->vel[1] = -3.0f;
@@ -2055,14 +2056,14 @@ static void test_update_eq9_no_neighbours(void **state)
     assert_feq(tr->box[0].w, 30.0f);
     assert_feq(tr->box[0].h, 40.0f);
     /* sigma_g = 0: pure constant velocity; 1: the global best's centre */
-    cfg->sigma_g = 0.0f;
+    cfg->global_best_trust = 0.0f;
     tr->box[0] = box(100, 100, 30, 40);
     tr->vel[0] = 4.0f;
     tr->vel[1] = -3.0f;
     run_update(f);
     assert_near(tr->box[0].u, 104.0, 1e-5);
     assert_near(tr->box[0].v, 97.0, 1e-5);
-    cfg->sigma_g = 1.0f;
+    cfg->global_best_trust = 1.0f;
     tr->box[0] = box(100, 100, 30, 40);
     tr->vel[0] = 4.0f;
     tr->vel[1] = -3.0f;
@@ -2079,8 +2080,8 @@ static void test_update_tau_gate(void **state)
     fixture *f = *state;
     gentrack_tracks *tr = &f->tr;
     gentrack_config *cfg = &f->cfg;
-    cfg->tau_v = 0.5f;
-    cfg->sigma_g = 0.3f;
+    cfg->coast_min_speed = 15.0f; /* 0.5 px per frame at 30 fps */
+    cfg->global_best_trust = 0.3f;
     add_track(f, 1, box(100, 100, 30, 40), 1, GENTRACK_TRACK_STRONG);
     tr->vel[0] = 0.3f;
     tr->vel[1] = 0.2f; /* speed 0.36 */
@@ -2631,7 +2632,7 @@ static void test_pair_valid_size_gate(void **state)
     gentrack_config *cfg = &f->cfg;
     const gentrack_box det = box(100, 200, 40, 100);
     gentrack_box t = box(100, 200, 40, 130);
-    cfg->lambda_D = 1.5f;
+    cfg->pair_radius = 1.5f;
     cfg->size_gate = 1.3f;
     assert_int_equal(gentrack_pair_valid(cfg, &t, &det), 1); /* exactly 1.3 */
     t.h = 131.0f;
@@ -2657,8 +2658,8 @@ static void test_sample_spread(void **state)
     const float V[4] = {0, 0, 0, 0};
     double widest = 0.0;
     uint32_t seed, s;
-    cfg->eps_x = 0.1f;
-    cfg->eps_v = 0.0f;
+    cfg->box_noise = 0.1f;
+    cfg->velocity_noise = 0.0f;
     for (seed = 0; seed < 100; seed++) {
         gentrack_lanes rng;
         gentrack_lanes_seed(&rng, 0x5eedu + seed, 9u);
@@ -2666,11 +2667,11 @@ static void test_sample_spread(void **state)
         for (s = 0; s < FX_S; s++) {
             const double r = fabs((double)f->p.x[0][s] - X.u);
             /* three times the paper's bound, and no more */
-            assert_true(r <= 3.0 * cfg->lambda_x * cfg->eps_x * cfg->umax_x * X.w + 1e-3);
+            assert_true(r <= 3.0 * cfg->noise_share * cfg->box_noise * cfg->box_noise_bound * X.w + 1e-3);
             widest = fmax(widest, r);
         }
     }
-    assert_true(widest > 1.5 * cfg->lambda_x * cfg->eps_x * cfg->umax_x * X.w);
+    assert_true(widest > 1.5 * cfg->noise_share * cfg->box_noise * cfg->box_noise_bound * X.w);
 }
 
 /* Seconds to frames: the coast limit rounds up (at least 1), the report

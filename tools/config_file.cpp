@@ -14,7 +14,21 @@
 namespace gtk {
 namespace {
 
-#define GTK_FIELD(type, field, desc) ConfigField{#field, FieldType::type, offsetof(gentrack_config, field), desc}
+// The table's type must be the field's: a float field read as U32 would
+// round-trip its bits and look right.
+template <typename T> constexpr FieldType type_of();
+template <> constexpr FieldType type_of<uint32_t>() { return FieldType::U32; }
+template <> constexpr FieldType type_of<uint64_t>() { return FieldType::U64; }
+template <> constexpr FieldType type_of<float>() { return FieldType::F32; }
+template <FieldType Declared, typename T> constexpr FieldType checked_type()
+{
+    static_assert(type_of<T>() == Declared, "GTK_FIELD type differs from the gentrack_config field's");
+    return Declared;
+}
+
+#define GTK_FIELD(type, field, desc)                                                                         \
+    ConfigField{#field, checked_type<FieldType::type, decltype(gentrack_config::field)>(),                  \
+                offsetof(gentrack_config, field), desc}
 #define GTK_ENTRANCE(k)                                                                                      \
     ConfigField{"entrance" #k, FieldType::RECT,                                                             \
                 offsetof(gentrack_config, entrances) + (k) * sizeof(gentrack_rect),                          \
@@ -34,7 +48,7 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(U32, image_height, "largest image height the tracker sees (I_h), pixels"),
     GTK_FIELD(U32, grid_cell, "occupancy grid cell size g_x = g_y, pixels (eq.11)"),
     GTK_FIELD(U32, solver_capacity, "largest tracks-or-detections side of one assignment problem"),
-    GTK_FIELD(U32, max_age, "maximum age (d_max, eq.7 and eq.10), frames"),
+    GTK_FIELD(F32, weak_max_age_s, "d_max (eq.7, eq.10), seconds: weak-track age limit; not SORT's max_age (max_coast_s)"),
     GTK_FIELD(U32, confirm_hits, "matches before a track is reported (tentative stage)"),
     GTK_FIELD(U32, assoc_mode, "association: 0 global, 1 clustered, 2 region, 3 auto"),
     GTK_FIELD(U32, region_cols, "region mode (and auto's split): columns of the image split"),
@@ -49,44 +63,44 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, filter_gain_x, "velocity filter alpha: share of the innovation the box takes, (0,1]"),
     GTK_FIELD(F32, filter_gain_v, "velocity filter beta: share the centre velocity takes, [0,1]"),
     // eq.1: random motion model
-    GTK_FIELD(F32, eps_x, "eq.1 epsilon_X: state exploration gain"),
-    GTK_FIELD(F32, eps_v, "eq.1 epsilon_V: velocity exploration gain"),
-    GTK_FIELD(F32, lambda_x, "eq.1 lambda_X; lambda_x + lambda_v = 1"),
-    GTK_FIELD(F32, lambda_v, "eq.1 lambda_V"),
-    GTK_FIELD(F32, umax_x, "eq.1 U_X^max as a fraction of the previous box size"),
-    GTK_FIELD(F32, umax_v, "eq.1 U_V^max as a fraction of the previous box size"),
-    GTK_FIELD(F32, vmax, "eq.1 V^max as a fraction of the box size per frame"),
+    GTK_FIELD(F32, box_noise, "epsilon_X (eq.1): gain of the random box perturbation, [0,10]"),
+    GTK_FIELD(F32, velocity_noise, "epsilon_V (eq.1): gain of the random velocity perturbation, [0,10]"),
+    GTK_FIELD(F32, noise_share, "lambda_X (eq.1): share of a particle's step that is noise; + velocity_share = 1"),
+    GTK_FIELD(F32, velocity_share, "lambda_V (eq.1): share of a particle's step that follows its velocity"),
+    GTK_FIELD(F32, box_noise_bound, "U_X^max (eq.1) as a fraction of the previous box size, [0,10]"),
+    GTK_FIELD(F32, velocity_noise_bound, "U_V^max (eq.1) as a fraction of the previous box size, [0,10]"),
+    GTK_FIELD(F32, max_speed, "V^max (eq.1): velocity bound, box sizes per second, [0,1000]"),
     GTK_FIELD(F32, coast_spread, "eq.1 U^max grows by this fraction per second a track has coasted"),
     // eq.2-4: PSO fitness
-    GTK_FIELD(F32, sigma_h, "eq.2 history fitness weight; sigma_h + sigma_p + sigma_i = 1"),
-    GTK_FIELD(F32, sigma_p, "eq.2 exploration (personal best) fitness weight"),
-    GTK_FIELD(F32, sigma_i, "eq.2 social (interaction) fitness weight"),
-    GTK_FIELD(F32, lambda_s, "eq.3 appearance weight (0 without a descriptor callback); lambda_s + lambda_m = 1"),
-    GTK_FIELD(F32, lambda_m, "eq.3 motion weight"),
-    GTK_FIELD(F32, motion_norm, "eq.3 d_{o,m} as a multiple of the target's box diagonal"),
-    GTK_FIELD(F32, xi_p, "eq.4 position weight; xi_p + xi_v = 1"),
-    GTK_FIELD(F32, xi_v, "eq.4 velocity weight"),
-    GTK_FIELD(F32, nei_radius, "eq.4 epsilon_nei as a multiple of the target's box diagonal"),
-    GTK_FIELD(F32, pso_c1, "PSO cognitive coefficient (Clerc-Kennedy, pso_c1 + pso_c2 > 4)"),
-    GTK_FIELD(F32, pso_c2, "PSO social coefficient"),
+    GTK_FIELD(F32, fitness_history_weight, "sigma_h (eq.2): fitness against the previous optimal state; the three sum to 1"),
+    GTK_FIELD(F32, fitness_personal_weight, "sigma_p (eq.2): fitness against the particle's previous PSO update"),
+    GTK_FIELD(F32, fitness_social_weight, "sigma_i (eq.2): social fitness, away from neighbours (eq.4)"),
+    GTK_FIELD(F32, fitness_appearance_weight, "lambda_s (eq.3): appearance share of f (0 without descriptors); + fitness_motion_weight = 1"),
+    GTK_FIELD(F32, fitness_motion_weight, "lambda_m (eq.3): motion share of f"),
+    GTK_FIELD(F32, fitness_motion_range, "d_{o,m} (eq.3) as a multiple of the target's box diagonal, (0,100]"),
+    GTK_FIELD(F32, social_position_weight, "xi_p (eq.4): position share of the social fitness; + social_velocity_weight = 1"),
+    GTK_FIELD(F32, social_velocity_weight, "xi_V (eq.4): velocity share of the social fitness"),
+    GTK_FIELD(F32, neighbour_radius, "epsilon_nei (eq.4) as a multiple of the target's box diagonal, (0,100]"),
+    GTK_FIELD(F32, pso_cognitive, "PSO c1, cognitive coefficient, [0,10]; c1 + c2 > 4 (Clerc-Kennedy)"),
+    GTK_FIELD(F32, pso_social, "PSO c2, social coefficient, [0,10]"),
     // eq.5-6: matching cost
-    GTK_FIELD(F32, lambda_p, "eq.5 particle motion cost weight; lambda_p + lambda_d + lambda_h = 1"),
-    GTK_FIELD(F32, lambda_d, "eq.5 detection confidence weight"),
-    GTK_FIELD(F32, lambda_h, "eq.5 track penalty weight"),
-    GTK_FIELD(F32, sigma_u, "eq.6 IoU cost weight; sigma_u + sigma_d = 1"),
-    GTK_FIELD(F32, sigma_d, "eq.6 centre distance cost weight"),
+    GTK_FIELD(F32, cost_motion_weight, "lambda_p (eq.5): weight of the particles' motion cost; the three sum to 1"),
+    GTK_FIELD(F32, cost_confidence_weight, "lambda_d (eq.5): weight of 1 - detection confidence"),
+    GTK_FIELD(F32, cost_penalty_weight, "lambda_h (eq.5): weight of the track's penalty"),
+    GTK_FIELD(F32, cost_iou_weight, "sigma_u (eq.6): IoU share of the motion cost; + cost_distance_weight = 1"),
+    GTK_FIELD(F32, cost_distance_weight, "sigma_d (eq.6): centre-distance share of the motion cost"),
     GTK_FIELD(F32, iou_height_weight, "eq.6 weight of the height-interval IoU against 2-D IoU, in [0,1]"),
     GTK_FIELD(F32, cost_ceiling, "pairs costing more stay unmatched, in (0,1]"),
     // eq.7-9: weak tracks
-    GTK_FIELD(F32, rho_re, "eq.7 recovery threshold rho_re, in [0,1]"),
-    GTK_FIELD(F32, eta, "eq.7 sigma = eta * max_age, eta > 1"),
+    GTK_FIELD(F32, recovery_threshold, "rho_re (eq.7): global-best fitness above which a weak track recovers, [0,1]"),
+    GTK_FIELD(F32, penalty_onset, "eta (eq.7): sigma = eta x d_max; the larger, the later the penalty grows, (1,1000]"),
     GTK_FIELD(F32, entrance_penalty, "eq.7 Delta_e inside entrance areas, in [0,1]"),
-    GTK_FIELD(F32, delta_d, "eq.8 velocity cosine threshold for the neighbour-driven update, in [-1,1]"),
-    GTK_FIELD(F32, sigma_g, "eq.8 trust of the PSO global best, in [0,1]"),
-    GTK_FIELD(F32, tau_v, "eq.9 speed gate, pixels per frame"),
+    GTK_FIELD(F32, neighbour_follow_cosine, "delta_d (eq.8): velocity cosine above which a weak track follows its neighbours, [-1,1]"),
+    GTK_FIELD(F32, global_best_trust, "sigma_g (eq.8): share of the PSO global best in a weak track's box, [0,1]"),
+    GTK_FIELD(F32, coast_min_speed, "tau_V (eq.9): weak tracks slower than this stay put, pixels per second"),
     // eq.11-12: association
     GTK_FIELD(F32, grid_inflate, "eq.11 epsilon: box inflation ratio on the grid, in [0,4]"),
-    GTK_FIELD(F32, lambda_D, "eq.12 valid-pair radius as a multiple of the detection diagonal (> 1)"),
+    GTK_FIELD(F32, pair_radius, "lambda_D (eq.12): valid-pair radius as a multiple of the detection diagonal, (1,100]"),
     GTK_FIELD(F32, size_gate, "eq.12 valid pair only if the heights differ by at most this ratio (0: off)"),
     // lifecycle
     GTK_FIELD(F32, birth_confidence, "unmatched detections below this do not start tracks"),
@@ -250,24 +264,108 @@ bool same_ignoring_case(std::string_view a, std::string_view b)
     return true;
 }
 
-// Sets one field of cfg; prefix is "path:line: " or "origin: ".
-void set_field(std::string_view key, std::string_view value, gentrack_config &cfg, const std::string &prefix)
+// gentrack 0.1's keys, read for one version. 0.1 named most weights by the
+// paper's symbol (eps_x, lambda_d next to lambda_D) and counted durations in
+// frames and speeds per frame; 0.2 names fields for what they do and counts
+// seconds. A 0.1 key in frames or per frame converts at the frame rate in
+// effect when its line is read.
+enum class LegacyUnit { SAME, FRAMES_TO_SECONDS, PER_FRAME_TO_PER_SECOND };
+struct LegacyKey {
+    const char *old_name;
+    const char *new_name;
+    LegacyUnit unit;
+};
+constexpr LegacyKey kLegacyKeys[] = {
+    {"max_coast", "max_coast_s", LegacyUnit::FRAMES_TO_SECONDS},
+    {"max_age", "weak_max_age_s", LegacyUnit::FRAMES_TO_SECONDS},
+    {"vmax", "max_speed", LegacyUnit::PER_FRAME_TO_PER_SECOND},
+    {"tau_v", "coast_min_speed", LegacyUnit::PER_FRAME_TO_PER_SECOND},
+    {"eps_x", "box_noise", LegacyUnit::SAME},
+    {"eps_v", "velocity_noise", LegacyUnit::SAME},
+    {"lambda_x", "noise_share", LegacyUnit::SAME},
+    {"lambda_v", "velocity_share", LegacyUnit::SAME},
+    {"umax_x", "box_noise_bound", LegacyUnit::SAME},
+    {"umax_v", "velocity_noise_bound", LegacyUnit::SAME},
+    {"sigma_h", "fitness_history_weight", LegacyUnit::SAME},
+    {"sigma_p", "fitness_personal_weight", LegacyUnit::SAME},
+    {"sigma_i", "fitness_social_weight", LegacyUnit::SAME},
+    {"lambda_s", "fitness_appearance_weight", LegacyUnit::SAME},
+    {"lambda_m", "fitness_motion_weight", LegacyUnit::SAME},
+    {"motion_norm", "fitness_motion_range", LegacyUnit::SAME},
+    {"xi_p", "social_position_weight", LegacyUnit::SAME},
+    {"xi_v", "social_velocity_weight", LegacyUnit::SAME},
+    {"nei_radius", "neighbour_radius", LegacyUnit::SAME},
+    {"pso_c1", "pso_cognitive", LegacyUnit::SAME},
+    {"pso_c2", "pso_social", LegacyUnit::SAME},
+    {"lambda_p", "cost_motion_weight", LegacyUnit::SAME},
+    {"lambda_d", "cost_confidence_weight", LegacyUnit::SAME},
+    {"lambda_h", "cost_penalty_weight", LegacyUnit::SAME},
+    {"sigma_u", "cost_iou_weight", LegacyUnit::SAME},
+    {"sigma_d", "cost_distance_weight", LegacyUnit::SAME},
+    {"rho_re", "recovery_threshold", LegacyUnit::SAME},
+    {"eta", "penalty_onset", LegacyUnit::SAME},
+    {"delta_d", "neighbour_follow_cosine", LegacyUnit::SAME},
+    {"sigma_g", "global_best_trust", LegacyUnit::SAME},
+    {"lambda_D", "pair_radius", LegacyUnit::SAME},
+};
+
+const ConfigField *find_field(std::string_view key)
 {
-    if (key == "max_coast") {
-        // gentrack 0.1 counted the coast limit in frames; 0.2 counts seconds
-        // (max_coast_s). The old key stays readable for one version: N frames
-        // at the frame rate in effect when the line is read.
+    for (const ConfigField &f : kFields)
+        if (key == f.name)
+            return &f;
+    return nullptr;
+}
+
+const LegacyKey *legacy_key(std::string_view key)
+{
+    for (const LegacyKey &k : kLegacyKeys)
+        if (key == k.old_name)
+            return &k;
+    return nullptr;
+}
+
+void set_field_by_name(std::string_view key, std::string_view value, gentrack_config &cfg,
+                       const std::string &prefix);
+
+// A 0.1 key: the value, converted, goes to its 0.2 field.
+void set_legacy_field(const LegacyKey &k, std::string_view value, gentrack_config &cfg, const std::string &prefix)
+{
+    if (k.unit == LegacyUnit::SAME) {
+        set_field_by_name(k.new_name, value, cfg, prefix);
+        return;
+    }
+    float v = 0.0f;
+    if (k.unit == LegacyUnit::FRAMES_TO_SECONDS) {
         uint64_t n = 0;
         const std::string err = parse_unsigned(value, UINT32_MAX, n);
         if (!err.empty())
-            throw ToolError(prefix + "bad value for max_coast: " + err);
-        cfg.max_coast_s = static_cast<float>(n) / cfg.frame_rate;
+            throw ToolError(prefix + "bad value for " + k.old_name + ": " + err);
+        v = static_cast<float>(n) / cfg.frame_rate;
+    } else {
+        const std::string err = parse_float(value, v);
+        if (!err.empty())
+            throw ToolError(prefix + "bad value for " + k.old_name + ": " + err);
+        v *= cfg.frame_rate;
+    }
+    const ConfigField *f = find_field(k.new_name);
+    std::memcpy(reinterpret_cast<unsigned char *>(&cfg) + f->offset, &v, sizeof v);
+}
+
+// Sets one field of cfg; prefix is "path:line: " or "origin: ".
+void set_field(std::string_view key, std::string_view value, gentrack_config &cfg, const std::string &prefix)
+{
+    if (const LegacyKey *k = legacy_key(key)) {
+        set_legacy_field(*k, value, cfg, prefix);
         return;
     }
-    const ConfigField *field = nullptr;
-    for (const ConfigField &f : kFields)
-        if (key == f.name)
-            field = &f;
+    set_field_by_name(key, value, cfg, prefix);
+}
+
+void set_field_by_name(std::string_view key, std::string_view value, gentrack_config &cfg,
+                       const std::string &prefix)
+{
+    const ConfigField *field = find_field(key);
     if (!field) {
         std::string msg = prefix + "unknown key " + quote(key, 60);
         for (const ConfigField &f : kFields)

@@ -7,14 +7,15 @@
 //     cost_ceiling = 0.4
 //     entrance0 = 0, 400, 50, 680      # x, y, w, h in pixels
 //
-// Keys are the gentrack_config field names, exactly (case matters:
-// lambda_d and lambda_D are different fields). u32 and u64 values are
+// Keys are the gentrack_config field names, exactly (case matters). u32 and u64 values are
 // decimal or 0x-hexadecimal, f32 values decimal with '.' whatever the
 // locale. entrance0..entrance3 set entrances[K] and raise n_entrances to at
 // least K + 1; an explicit n_entrances line sets it outright. A repeated key
 // keeps its last value. The keys and their descriptions live in one table,
-// config_fields(). The 0.1 key max_coast (frames) is still read, as
-// max_coast_s = max_coast / frame_rate (the rate in effect at that line).
+// config_fields(). gentrack 0.1's keys are still read for one version
+// (eps_x as box_noise, lambda_D as pair_radius, ...); its frame counts and
+// per-frame speeds (max_coast, max_age, vmax, tau_v) convert at the frame
+// rate in effect at that line: max_coast_s = max_coast / frame_rate.
 #ifndef GENTRACK_TOOLS_CONFIG_FILE_HPP
 #define GENTRACK_TOOLS_CONFIG_FILE_HPP
 
@@ -54,7 +55,7 @@ void apply_config_file(const std::string &path, gentrack_config &cfg, bool valid
 // One setting, e.g. from a command-line "--set key=value". Same key and value
 // checks as a file line, with messages "origin: ..."; cfg is unchanged on
 // error. It does NOT validate the whole configuration, so several settings
-// can pass through invalid combinations (lambda_x then lambda_v); call
+// can pass through invalid combinations (noise_share then velocity_share); call
 // check_config() once after the last one.
 void apply_config_string(const std::string &key, const std::string &value, gentrack_config &cfg,
                          const std::string &origin = "--set");

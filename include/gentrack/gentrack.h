@@ -84,23 +84,35 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_IMAGE_SIZE = 13,    /* image_width/height not in [1, GENTRACK_IMAGE_LIMIT] */
     GENTRACK_ERR_CFG_GRID_CELL = 14,     /* grid_cell is 0, larger than the image, or makes the grid too large */
     GENTRACK_ERR_CFG_SOLVER_CAPACITY = 15,/* solver_capacity > GENTRACK_SOLVER_LIMIT */
-    GENTRACK_ERR_CFG_MAX_AGE = 16,       /* max_age not in [1, GENTRACK_MAX_AGE_LIMIT] */
-    GENTRACK_ERR_CFG_CONFIRM_HITS = 17,  /* confirm_hits not in [1, max_age] */
+    GENTRACK_ERR_CFG_MAX_AGE = 16,       /* weak_max_age_s not in (0, GENTRACK_MAX_COAST_S_LIMIT] */
+    GENTRACK_ERR_CFG_CONFIRM_HITS = 17,  /* confirm_hits not in [1, GENTRACK_CONFIRM_HITS_LIMIT] */
     GENTRACK_ERR_CFG_MAX_COAST = 18,     /* max_coast_s not in (0, GENTRACK_MAX_COAST_S_LIMIT] */
     GENTRACK_ERR_CFG_ASSOC_MODE = 19,    /* assoc_mode unknown, region grid not in [1, 16] x [1, 16], or
                                        shared_top_n > solver_capacity */
-    /* configuration: weights and thresholds (each must be finite) */
-    GENTRACK_ERR_CFG_SAMPLING = 20,      /* eq.1: eps_x/eps_v/umax/vmax < 0, or lambda_x + lambda_v != 1 */
-    GENTRACK_ERR_CFG_PSO_WEIGHTS = 21,   /* eq.2: sigma_h + sigma_p + sigma_i != 1 or one is negative */
-    GENTRACK_ERR_CFG_FITNESS_WEIGHTS = 22,/* eq.3: lambda_s + lambda_m != 1 or one is negative, or motion_norm <= 0 */
-    GENTRACK_ERR_CFG_SOCIAL = 23,        /* eq.4: xi_p + xi_v != 1, or nei_radius <= 0 */
-    GENTRACK_ERR_CFG_PSO_COEFFS = 24,    /* PSO: c1 + c2 must exceed 4 (Clerc-Kennedy constriction) */
-    GENTRACK_ERR_CFG_COST_WEIGHTS = 25,  /* eq.5: lambda_p + lambda_d + lambda_h != 1 or one is negative */
-    GENTRACK_ERR_CFG_MOTION_COST = 26,   /* eq.6: sigma_u + sigma_d != 1, or iou_height_weight not in [0,1] */
+    /* configuration: weights and thresholds (each finite and within the range its field comment gives,
+     * so that the arithmetic stays finite) */
+    GENTRACK_ERR_CFG_SAMPLING = 20,      /* eq.1: box_noise, velocity_noise, *_noise_bound not in [0, 10], max_speed
+                                       not in [0, 1000], coast_spread not in [0, 1000], or noise_share +
+                                       velocity_share != 1 */
+    GENTRACK_ERR_CFG_PSO_WEIGHTS = 21,   /* eq.2: the fitness_*_weight (history, personal, social) do not sum to 1
+                                       or one is negative */
+    GENTRACK_ERR_CFG_FITNESS_WEIGHTS = 22,/* eq.3: fitness_appearance_weight + fitness_motion_weight != 1 or one is
+                                       negative, or fitness_motion_range not in (0, 100] */
+    GENTRACK_ERR_CFG_SOCIAL = 23,        /* eq.4: social_position_weight + social_velocity_weight != 1, or
+                                       neighbour_radius not in (0, 100] */
+    GENTRACK_ERR_CFG_PSO_COEFFS = 24,    /* PSO: pso_cognitive, pso_social not in [0, 10] or their sum not above 4
+                                       (Clerc-Kennedy constriction) */
+    GENTRACK_ERR_CFG_COST_WEIGHTS = 25,  /* eq.5: the cost_*_weight (motion, confidence, penalty) do not sum to 1
+                                       or one is negative */
+    GENTRACK_ERR_CFG_MOTION_COST = 26,   /* eq.6: cost_iou_weight + cost_distance_weight != 1, or
+                                       iou_height_weight not in [0,1] */
     GENTRACK_ERR_CFG_COST_CEILING = 27,  /* cost_ceiling not in (0, 1] */
-    GENTRACK_ERR_CFG_WEAK_UPDATE = 28,   /* eq.7-9: rho_re/sigma_g/entrance_penalty not in [0,1], eta <= 1, delta_d not in [-1,1], tau_v < 0 */
+    GENTRACK_ERR_CFG_WEAK_UPDATE = 28,   /* eq.7-9: recovery_threshold, global_best_trust, entrance_penalty not in
+                                       [0,1], penalty_onset not in (1, 1000], neighbour_follow_cosine not in
+                                       [-1,1], coast_min_speed not in [0, 1e6] */
     GENTRACK_ERR_CFG_GRID_INFLATE = 29,  /* eq.11: grid_inflate not in [0, 4] */
-    GENTRACK_ERR_CFG_MASK_RADIUS = 30,   /* eq.12: lambda_D must be > 1 (and finite) */
+    GENTRACK_ERR_CFG_MASK_RADIUS = 30,   /* eq.12: pair_radius not in (1, 100], or size_gate neither 0 nor in
+                                       [1, 100] */
     GENTRACK_ERR_CFG_LIFECYCLE = 31,     /* birth_confidence / report_penalty not in [0,1], or report_coast_s
                                        not in [0, max_coast_s] */
     GENTRACK_ERR_CFG_ENTRANCES = 32,     /* n_entrances > GENTRACK_MAX_ENTRANCES or an area is not finite */
@@ -140,7 +152,7 @@ GENTRACK_API const char *gentrack_strerror(gentrack_status status);
 #define GENTRACK_DESCRIPTOR_LIMIT       4096u
 #define GENTRACK_IMAGE_LIMIT            16384u
 #define GENTRACK_SOLVER_LIMIT           1024u
-#define GENTRACK_MAX_AGE_LIMIT          100000u
+#define GENTRACK_CONFIRM_HITS_LIMIT     1000u
 /* Durations are seconds at the nominal frame_rate; these bound them so that
  * every frame count derived from them fits 32 bits. */
 #define GENTRACK_MAX_COAST_S_LIMIT      3600.0f
@@ -205,7 +217,9 @@ typedef struct gentrack_config {
     uint32_t solver_capacity;   /* largest tracks-or-detections side of one assignment problem
                                    (K); 0, the default: min(max_targets, GENTRACK_SOLVER_AUTO_MAX),
                                    see gentrack_solver_side() */
-    uint32_t max_age;           /* maximum age (d_max, eq.7 and eq.10), frames */
+    float weak_max_age_s;       /* d_max (eq.7, eq.10), seconds: a weak track's age limit in the paper's
+                                   penalty model, and eq.7's sigma = penalty_onset x d_max. Not SORT's
+                                   max_age: that is max_coast_s */
     uint32_t confirm_hits;      /* matches before a track is reported (tentative stage) */
     uint32_t assoc_mode;        /* gentrack_assoc_mode (section 2.2) */
     uint32_t region_cols;       /* region mode (and auto's split): image split into cols x rows */
@@ -224,49 +238,58 @@ typedef struct gentrack_config {
     float filter_gain_v;        /* velocity filter beta: share the centre velocity takes, [0, 1] */
 
     /* eq.1: random motion model */
-    float eps_x;                /* epsilon_X: state exploration gain */
-    float eps_v;                /* epsilon_V: velocity exploration gain */
-    float lambda_x;             /* lambda_X, with lambda_x + lambda_v = 1 */
-    float lambda_v;             /* lambda_V */
-    float umax_x;               /* U_X^max as a fraction of the previous box size */
-    float umax_v;               /* U_V^max as a fraction of the previous box size */
-    float vmax;                 /* V^max as a fraction of the box size per frame */
+    float box_noise;            /* epsilon_X: gain of the random box perturbation U_X, [0, 10] */
+    float velocity_noise;       /* epsilon_V: gain of the random velocity perturbation U_V, [0, 10] */
+    float noise_share;          /* lambda_X: share of a particle's step that is box noise;
+                                   noise_share + velocity_share = 1 */
+    float velocity_share;       /* lambda_V: share of a particle's step that follows its velocity */
+    float box_noise_bound;      /* U_X^max as a fraction of the previous box size, [0, 10] */
+    float velocity_noise_bound; /* U_V^max as a fraction of the previous box size, [0, 10] */
+    float max_speed;            /* V^max: velocity bound in box sizes per second, [0, 1000] */
     float coast_spread;         /* U_X^max and U_V^max grow by this fraction per second a track has
                                    coasted (its position grows uncertain; 0: the paper's fixed bounds) */
 
     /* eq.2-4: PSO fitness */
-    float sigma_h;              /* history fitness weight */
-    float sigma_p;              /* exploration (personal best) fitness weight */
-    float sigma_i;              /* social (interaction) fitness weight */
-    float lambda_s;             /* eq.3 appearance weight (treated as 0 without a callback) */
-    float lambda_m;             /* eq.3 motion weight */
-    float motion_norm;          /* d_{o,m} as a multiple of the target's box diagonal */
-    float xi_p;                 /* eq.4 position weight, xi_p + xi_v = 1 */
-    float xi_v;                 /* eq.4 velocity weight */
-    float nei_radius;           /* epsilon_nei as a multiple of the target's box diagonal */
-    float pso_c1;               /* cognitive coefficient (Clerc-Kennedy, c1 + c2 > 4) */
-    float pso_c2;               /* social coefficient */
+    float fitness_history_weight;  /* sigma_h (eq.2): fitness against the previous optimal state;
+                                      the three fitness weights sum to 1 */
+    float fitness_personal_weight; /* sigma_p: fitness against the particle's previous PSO update */
+    float fitness_social_weight;   /* sigma_i: social fitness, away from neighbours (eq.4) */
+    float fitness_appearance_weight; /* lambda_s (eq.3): appearance share of f (treated as 0 without
+                                      descriptors); + fitness_motion_weight = 1 */
+    float fitness_motion_weight;   /* lambda_m (eq.3): motion share of f */
+    float fitness_motion_range;    /* d_{o,m} (eq.3) as a multiple of the target's box diagonal, (0, 100] */
+    float social_position_weight;  /* xi_p (eq.4); + social_velocity_weight = 1 */
+    float social_velocity_weight;  /* xi_V (eq.4) */
+    float neighbour_radius;     /* epsilon_nei (eq.4) as a multiple of the target's box diagonal, (0, 100] */
+    float pso_cognitive;        /* PSO c1 (Clerc-Kennedy constriction, c1 + c2 > 4), [0, 10] */
+    float pso_social;           /* PSO c2, [0, 10] */
 
     /* eq.5-6: matching cost */
-    float lambda_p;             /* particle motion cost weight */
-    float lambda_d;             /* detection confidence weight */
-    float lambda_h;             /* track penalty weight; lambda_p + lambda_d + lambda_h = 1 */
-    float sigma_u;              /* IoU cost weight; sigma_u + sigma_d = 1 */
-    float sigma_d;              /* centre distance cost weight */
+    float cost_motion_weight;   /* lambda_p (eq.5): weight of the particles' motion cost C_m; the three
+                                   cost weights sum to 1 */
+    float cost_confidence_weight; /* lambda_d (eq.5): weight of 1 - detection confidence */
+    float cost_penalty_weight;  /* lambda_h (eq.5): weight of the track's penalty */
+    float cost_iou_weight;      /* sigma_u (eq.6): IoU share of C_m; + cost_distance_weight = 1 */
+    float cost_distance_weight; /* sigma_d (eq.6): centre distance share of C_m */
     float iou_height_weight;    /* eq.6 IoU: weight of the height-interval IoU against 2-D IoU */
     float cost_ceiling;         /* pairs costing more stay unmatched, in (0, 1] */
 
     /* eq.7-9: weak tracks */
-    float rho_re;               /* recovery threshold rho_re */
-    float eta;                  /* sigma = eta * max_age, eta > 1 */
-    float entrance_penalty;     /* Delta_e inside entrance areas */
-    float delta_d;              /* velocity cosine threshold for neighbour-driven update */
-    float sigma_g;              /* trust of the PSO global best in eq.8 */
-    float tau_v;                /* eq.9 speed gate, pixels per frame */
+    float recovery_threshold;   /* rho_re (eq.7): global-best fitness above which a weak track with
+                                   strong neighbours recovers (its penalty falls), [0, 1] */
+    float penalty_onset;        /* eta (eq.7): sigma = eta x d_max; the larger, the later a weak track's
+                                   penalty grows, (1, 1000] */
+    float entrance_penalty;     /* Delta_e (eq.7) inside entrance areas, [0, 1] */
+    float neighbour_follow_cosine; /* delta_d (eq.8): a weak track follows its strong neighbours when
+                                   its velocity and theirs agree to this cosine, [-1, 1] */
+    float global_best_trust;    /* sigma_g (eq.8): share of the PSO global best in a weak track's box */
+    float coast_min_speed;      /* tau_V (eq.9): weak tracks slower than this stay put, pixels per
+                                   second */
 
     /* eq.11-12: association */
     float grid_inflate;         /* epsilon: box inflation ratio on the grid */
-    float lambda_D;             /* valid-pair radius as a multiple of the detection diagonal (> 1) */
+    float pair_radius;          /* lambda_D (eq.12): valid-pair radius as a multiple of the detection
+                                   diagonal, (1, 100] */
     float size_gate;            /* a pair is valid only when the larger of the predicted and the detected
                                    height is at most size_gate times the smaller (0: no size test) */
 
@@ -506,7 +529,7 @@ typedef struct gentrack_track {
     float x, y, w, h;           /* box, top-left form, pixels */
     float vx, vy, vw, vh;       /* regressed velocity of centre and size, pixels/frame */
     float penalty;              /* X^pen in [0, 1] */
-    float age;                  /* X^age in [0, max_age] */
+    float age;                  /* X^age (eq.7) in [0, d_max], d_max = weak_max_age_s in frames */
     float confidence;           /* confidence of the last matched detection */
     uint32_t hits;              /* frames matched in total */
     uint32_t unmatched;         /* consecutive unmatched steps (l of eq.7) */
@@ -532,7 +555,7 @@ typedef enum gentrack_event_kind {
 /* Why a track was removed (gentrack_event.reason of a REMOVED event). */
 typedef enum gentrack_removal_reason {
     GENTRACK_REMOVED_NONE = 0,           /* not a REMOVED event */
-    GENTRACK_REMOVED_EXPIRED = 1,        /* eq.10: its age reached max_age */
+    GENTRACK_REMOVED_EXPIRED = 1,        /* eq.10: its age reached d_max (weak_max_age_s) */
     GENTRACK_REMOVED_TENTATIVE_MISS = 2, /* missed before it was confirmed */
     GENTRACK_REMOVED_COAST_LIMIT = 3,    /* coasted max_coast_s */
     GENTRACK_REMOVED_REID_TIMEOUT = 4,   /* kept reid_s more for re-identification, not found */

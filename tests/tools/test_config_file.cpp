@@ -136,8 +136,8 @@ void test_table(void **state)
         return 0;
     };
     assert_int_equal(offset_of("max_targets"), offsetof(gentrack_config, max_targets));
-    assert_int_equal(offset_of("lambda_D"), offsetof(gentrack_config, lambda_D));
-    assert_int_equal(offset_of("lambda_d"), offsetof(gentrack_config, lambda_d));
+    assert_int_equal(offset_of("pair_radius"), offsetof(gentrack_config, pair_radius));
+    assert_int_equal(offset_of("cost_confidence_weight"), offsetof(gentrack_config, cost_confidence_weight));
     assert_int_equal(offset_of("seed"), offsetof(gentrack_config, seed));
     assert_int_equal(offset_of("n_entrances"), offsetof(gentrack_config, n_entrances));
     assert_int_equal(offset_of("entrance2"), offsetof(gentrack_config, entrances) + 2 * sizeof(gentrack_rect));
@@ -218,7 +218,7 @@ gentrack_config unusual()
     c.image_height = 721;
     c.grid_cell = 7;
     c.solver_capacity = 99;
-    c.max_age = 41;
+    c.weak_max_age_s = 41.5f;
     c.confirm_hits = 3;
     c.frame_rate = 14.985f;
     c.max_coast_s = 13.0f / 7.0f;
@@ -235,39 +235,39 @@ gentrack_config unusual()
     c.reid_s = 0.0f;
     c.reid_similarity = 0.123456789f;
     c.reid_radius = 99.99f;
-    c.eps_x = 0.1f / 3.0f;
-    c.eps_v = 1e-40f; // subnormal
-    c.lambda_x = 1.0f / 3.0f;
-    c.lambda_v = 1.0f - c.lambda_x;
-    c.umax_x = std::nextafter(1.0f, 2.0f);
-    c.umax_v = 0.7f;
-    c.vmax = 123456.789f;
-    c.sigma_h = 0.1f;
-    c.sigma_p = 0.2f;
-    c.sigma_i = 0.7f;
-    c.lambda_s = 0.0f;
-    c.lambda_m = 1.0f;
-    c.motion_norm = 3.14159265f;
-    c.xi_p = 0.6f;
-    c.xi_v = 0.4f;
-    c.nei_radius = 2.71828183f;
-    c.pso_c1 = 2.0000002f;
-    c.pso_c2 = 2.1f;
-    c.lambda_p = 0.3f;
-    c.lambda_d = 0.3f;
-    c.lambda_h = 0.4f;
-    c.sigma_u = 0.55f;
-    c.sigma_d = 0.45f;
+    c.box_noise = 0.1f / 3.0f;
+    c.velocity_noise = 1e-40f; // subnormal
+    c.noise_share = 1.0f / 3.0f;
+    c.velocity_share = 1.0f - c.noise_share;
+    c.box_noise_bound = std::nextafter(1.0f, 2.0f);
+    c.velocity_noise_bound = 0.7f;
+    c.max_speed = 999.875f;
+    c.fitness_history_weight = 0.1f;
+    c.fitness_personal_weight = 0.2f;
+    c.fitness_social_weight = 0.7f;
+    c.fitness_appearance_weight = 0.0f;
+    c.fitness_motion_weight = 1.0f;
+    c.fitness_motion_range = 3.14159265f;
+    c.social_position_weight = 0.6f;
+    c.social_velocity_weight = 0.4f;
+    c.neighbour_radius = 2.71828183f;
+    c.pso_cognitive = 2.0000002f;
+    c.pso_social = 2.1f;
+    c.cost_motion_weight = 0.3f;
+    c.cost_confidence_weight = 0.3f;
+    c.cost_penalty_weight = 0.4f;
+    c.cost_iou_weight = 0.55f;
+    c.cost_distance_weight = 0.45f;
     c.iou_height_weight = 1e-7f;
     c.cost_ceiling = 1.0f;
-    c.rho_re = 0.33f;
-    c.eta = 1.0000001f;
+    c.recovery_threshold = 0.33f;
+    c.penalty_onset = 1.0000001f;
     c.entrance_penalty = 0.25f;
-    c.delta_d = -0.0f;
-    c.sigma_g = 0.99f;
-    c.tau_v = 1e30f;
+    c.neighbour_follow_cosine = -0.0f;
+    c.global_best_trust = 0.99f;
+    c.coast_min_speed = 999999.9f;
     c.grid_inflate = 4.0f;
-    c.lambda_D = 1.2345678f;
+    c.pair_radius = 1.2345678f;
     c.birth_confidence = 0.05f;
     c.report_penalty = 0.9f;
     c.n_entrances = 2;
@@ -312,6 +312,30 @@ void test_legacy_max_coast(void **state)
                     "bad value for max_coast");
 }
 
+// Every other 0.1 key: a pure rename lands in its 0.2 field unchanged; the
+// frame counts and per-frame speeds convert at the frame rate of their line.
+void test_legacy_keys(void **state)
+{
+    (void)state;
+    gentrack_config c = defaults();
+    gtk::apply_config_file(write_file("eps_x = 0.07\nlambda_D = 2.5\nlambda_d = 0.4\nlambda_p = 0.55\n"
+                                      "pso_c1 = 2.2\neta = 3\n"),
+                           c);
+    assert_true(c.box_noise == 0.07f && c.pair_radius == 2.5f && c.cost_confidence_weight == 0.4f &&
+                c.cost_motion_weight == 0.55f && c.pso_cognitive == 2.2f && c.penalty_onset == 3.0f);
+    c = defaults();
+    gtk::apply_config_file(write_file("frame_rate = 15\nmax_age = 30\nvmax = 0.5\ntau_v = 2\n"), c);
+    assert_true(c.weak_max_age_s == 2.0f && c.max_speed == 7.5f && c.coast_min_speed == 30.0f);
+    EXPECT_CONTAINS(error_of([&] { gtk::apply_config_file(write_file("max_age = 1.5\n"), c); }),
+                    "bad value for max_age");
+    EXPECT_CONTAINS(error_of([&] { gtk::apply_config_file(write_file("tau_v = x\n"), c); }),
+                    "bad value for tau_v");
+    // a written file uses 0.2's keys only (the paper's symbols stay in its comments)
+    const std::string text = "\n" + gtk::format_config(defaults());
+    for (const char *old : {"\neps_x ", "\nlambda_D ", "\nmax_age ", "\ntau_v ", "\nvmax "})
+        assert_true(text.find(old) == std::string::npos);
+}
+
 void test_format(void **state)
 {
     (void)state;
@@ -338,10 +362,10 @@ void test_format(void **state)
         fail_msg("no line for %s", key.c_str());
         return {};
     };
-    const std::size_t col = line_of("eps_x").find("= ");
+    const std::size_t col = line_of("box_noise").find("= ");
     for (const std::string &l : std::vector<std::string>(lines.begin() + 1, lines.end()))
         assert_int_equal(l.find("= "), col);
-    EXPECT_CONTAINS(line_of("eps_x"), "= 0.05   ");
+    EXPECT_CONTAINS(line_of("box_noise"), "= 0.05   ");
     EXPECT_CONTAINS(line_of("max_targets"), "= 256   ");
     EXPECT_CONTAINS(line_of("seed"), "= 11400714819323198485  # ");
     EXPECT_CONTAINS(line_of("entrance0"), "= 0,0,0,0  ");
@@ -361,8 +385,8 @@ void test_file_syntax(void **state)
                                      "particles = +8 ; inline comment\r\n"
                                      "image_width = 0x280\n"
                                      "image_height=480\n"
-                                     "eps_x = .05\n"
-                                     "eps_v = 5e-2\n"
+                                     "box_noise = .05\n"
+                                     "velocity_noise = 5e-2\n"
                                      "max_targets = 65\n" // duplicates: the last wins
                                      "seed = 0xFFFFFFFFFFFFFFFF\n"
                                      "entrance1 = 0, 400, 50, 80\n");
@@ -374,8 +398,8 @@ void test_file_syntax(void **state)
     want.particles = 8;
     want.image_width = 640;
     want.image_height = 480;
-    want.eps_x = 0.05f;
-    want.eps_v = 0.05f;
+    want.box_noise = 0.05f;
+    want.velocity_noise = 0.05f;
     want.seed = UINT64_MAX;
     want.entrances[1] = gentrack_rect{0, 400, 50, 80};
     want.n_entrances = 2;
@@ -453,14 +477,14 @@ void test_bad_values(void **state)
         {"seed = -5", "bad value for seed: '-5' is negative (expected an unsigned integer)"},
         {"seed = 18446744073709551616",
          "bad value for seed: '18446744073709551616' is out of range (at most 18446744073709551615)"},
-        {"eps_x = abc", "bad value for eps_x: 'abc' is not a number"},
-        {"eps_x = 0.1.2", "bad value for eps_x: '0.1.2' is not a number (trailing characters)"},
-        {"eps_x = 0,5", "bad value for eps_x: '0,5' is not a number (trailing characters)"},
-        {"eps_x = ++1", "bad value for eps_x: '++1' is not a number"},
-        {"eps_x = nan", "bad value for eps_x: 'nan' is not finite"},
-        {"eps_x = -inf", "bad value for eps_x: '-inf' is not finite"},
-        {"eps_x = 1e50", "bad value for eps_x: '1e50' is out of the float range"},
-        {"eps_x =   ", "bad value for eps_x: missing value (expected a number)"},
+        {"box_noise = abc", "bad value for box_noise: 'abc' is not a number"},
+        {"box_noise = 0.1.2", "bad value for box_noise: '0.1.2' is not a number (trailing characters)"},
+        {"box_noise = 0,5", "bad value for box_noise: '0,5' is not a number (trailing characters)"},
+        {"box_noise = ++1", "bad value for box_noise: '++1' is not a number"},
+        {"box_noise = nan", "bad value for box_noise: 'nan' is not finite"},
+        {"box_noise = -inf", "bad value for box_noise: '-inf' is not finite"},
+        {"box_noise = 1e50", "bad value for box_noise: '1e50' is out of the float range"},
+        {"box_noise =   ", "bad value for box_noise: missing value (expected a number)"},
         {"entrance0 = 1,2,3", "bad value for entrance0: '1,2,3' has 3 numbers (expected x,y,w,h)"},
         {"entrance0 = 1,2,3,4,5", "bad value for entrance0: '1,2,3,4,5' has 5 numbers (expected x,y,w,h)"},
         {"entrance0 = 1,2,x,4", "bad value for entrance0: component 3: 'x' is not a number"},
@@ -491,15 +515,15 @@ void test_validation_failure(void **state)
                p + ": " + gentrack_strerror(GENTRACK_ERR_CFG_MAX_TARGETS));
     assert_true(same(c, defaults()));
     // a weight pair is checked after the whole file, so it can be edited one line at a time
-    const std::string q = write_file("lambda_x = 0.6\n");
+    const std::string q = write_file("noise_share = 0.6\n");
     EXPECT_STR(error_of([&] { gtk::apply_config_file(q, c); }),
                q + ": " + gentrack_strerror(GENTRACK_ERR_CFG_SAMPLING));
-    gtk::apply_config_file(write_file("lambda_x = 0.6\nlambda_v = 0.4\n"), c);
-    assert_true(c.lambda_x == 0.6f && c.lambda_v == 0.4f);
+    gtk::apply_config_file(write_file("noise_share = 0.6\nvelocity_share = 0.4\n"), c);
+    assert_true(c.noise_share == 0.6f && c.velocity_share == 0.4f);
     // the library's own message, with the field named
-    const std::string r = write_file("confirm_hits = 31\n");
+    const std::string r = write_file("confirm_hits = 1001\n");
     const std::string e = error_of([&] { gtk::apply_config_file(r, c); });
-    EXPECT_STR(e, r + ": config: confirm_hits must be in [1, max_age]");
+    EXPECT_STR(e, r + ": config: confirm_hits must be in [1, GENTRACK_CONFIRM_HITS_LIMIT]");
 }
 
 void test_missing_file(void **state)
@@ -518,10 +542,10 @@ void test_config_string(void **state)
     gtk::apply_config_string(" cost_ceiling ", " 0.4 ", c);
     assert_true(c.cost_ceiling == 0.4f);
     // no validation per setting: an intermediate state may be invalid
-    gtk::apply_config_string("lambda_x", "0.6", c);
+    gtk::apply_config_string("noise_share", "0.6", c);
     EXPECT_STR(error_of([&] { gtk::check_config(c, "--set"); }),
                std::string("--set: ") + gentrack_strerror(GENTRACK_ERR_CFG_SAMPLING));
-    gtk::apply_config_string("lambda_v", "0.4", c);
+    gtk::apply_config_string("velocity_share", "0.4", c);
     gtk::check_config(c, "--set");
 
     const gentrack_config before = c;
@@ -529,8 +553,8 @@ void test_config_string(void **state)
                     "--set: unknown key 'bogus'; valid keys: max_targets, ");
     EXPECT_STR(error_of([&] { gtk::apply_config_string("particles", "-2", c); }),
                "--set: bad value for particles: '-2' is negative (expected an unsigned integer)");
-    EXPECT_STR(error_of([&] { gtk::apply_config_string("eta", "x", c, "-s eta=x"); }),
-               "-s eta=x: bad value for eta: 'x' is not a number");
+    EXPECT_STR(error_of([&] { gtk::apply_config_string("penalty_onset", "x", c, "-s penalty_onset=x"); }),
+               "-s penalty_onset=x: bad value for penalty_onset: 'x' is not a number");
     assert_true(same(c, before));
 }
 
@@ -543,6 +567,7 @@ int main(void)
         cmocka_unit_test(test_every_key_sets_its_field),
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_legacy_max_coast),
+        cmocka_unit_test(test_legacy_keys),
         cmocka_unit_test(test_format),
         cmocka_unit_test(test_file_syntax),
         cmocka_unit_test(test_entrances),
