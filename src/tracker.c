@@ -34,161 +34,274 @@ static uint32_t event_capacity(const gentrack_config *cfg)
 }
 
 /*
- * The one routine that knows what the arena holds. In SIZE mode trk points
- * to a scratch header whose pointers stay NULL and only the byte count is
- * produced; in PLACE mode it fills the pointers; in CHECK mode it recomputes
- * them into a scratch copy and verifies guards. The tracker header is always
- * first, at the start of the arena. Sub-objects that only appearance needs
- * take no space when descriptor_len is 0.
+ * The one routine that knows what the arena holds, run in three modes over
+ * the same code (arena.h). No header is built on the stack in any of them:
+ * SIZE mode only counts bytes; PLACE mode writes each pointer and constant
+ * straight into the header at the start of the arena (init has zeroed it);
+ * CHECK mode compares each one with the live header, member by member, and
+ * marks the walk corrupt on the first difference (so padding is never
+ * compared). Sub-objects that only appearance needs take no space when
+ * descriptor_len is 0; those only the cluster modes need take none in
+ * global mode.
  */
-static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentrack_tracker *trk)
+typedef struct layout_ctx {
+    gentrack_layout *l;
+    gentrack_tracker *dst;       /* PLACE: the header being filled */
+    const gentrack_tracker *chk; /* CHECK: the header to compare with */
+} layout_ctx;
+
+/* Writes (PLACE) or compares (CHECK) the n bytes of one header member at
+ * offset off: the bytes of a value of the member's own type, so both are
+ * plain copies of an object representation, and padding is never read. */
+static void layout_member(layout_ctx *c, size_t off, const void *value, size_t n)
 {
-    const size_t T = cfg->max_targets, D = cfg->max_detections, S = cfg->particles;
-    const size_t H = cfg->history_len, A = cfg->descriptor_len, K = gentrack_solver_side(cfg);
-    const size_t TS = T * S; /* limits keep this far from overflow */
-    gentrack_tracks *tr = &trk->tracks;
-    gentrack_particles *p = &trk->particles;
-    gentrack_dets *d = &trk->dets;
-    gentrack_assoc_scratch *as = &trk->assoc;
-    gentrack_clusters *cl = &trk->clusters;
-    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
-    const size_t KA = global ? (T > D ? T : D) : K;
-    size_t ws_size = gentrack_assign_workspace_size((uint32_t)KA, (uint32_t)KA);
-    int k;
+    if (c->dst)
+        memcpy((unsigned char *)c->dst + off, value, n);
+    else if (c->chk && memcmp((const unsigned char *)c->chk + off, value, n) != 0)
+        c->l->corrupt = 1;
+}
 
-    (void)GENTRACK_TAKE(l, gentrack_tracker, 1);
+static void layout_u32(layout_ctx *c, size_t off, uint32_t v)
+{
+    layout_member(c, off, &v, sizeof(v));
+}
 
-    tr->cap = (uint32_t)T;
-    tr->id = GENTRACK_TAKE(l, uint32_t, T);
-    tr->box = GENTRACK_TAKE(l, gentrack_box, T);
-    tr->prev = GENTRACK_TAKE(l, gentrack_box, T);
-    tr->pred = GENTRACK_TAKE(l, gentrack_box, T);
-    tr->vel = GENTRACK_TAKE(l, float, 4 * T);
-    tr->pen = GENTRACK_TAKE(l, float, T);
-    tr->age = GENTRACK_TAKE(l, float, T);
-    tr->conf = GENTRACK_TAKE(l, float, T);
-    tr->hits = GENTRACK_TAKE(l, uint32_t, T);
-    tr->unmatched = GENTRACK_TAKE(l, uint32_t, T);
-    tr->lost = GENTRACK_TAKE(l, float, T);
-    tr->det = GENTRACK_TAKE(l, int32_t, T);
-    tr->cls = GENTRACK_TAKE(l, int32_t, T);
-    tr->kind = GENTRACK_TAKE(l, uint8_t, T);
-    tr->confirmed = GENTRACK_TAKE(l, uint8_t, T);
-    tr->cluster = GENTRACK_TAKE(l, uint32_t, T);
-    tr->group = GENTRACK_TAKE(l, uint32_t, T);
-    tr->hist = GENTRACK_TAKE(l, gentrack_box, T * H);
-    tr->hist_len = GENTRACK_TAKE(l, uint32_t, T);
-    tr->hist_head = GENTRACK_TAKE(l, uint32_t, T);
-    tr->gbest = GENTRACK_TAKE(l, gentrack_box, T);
-    tr->gbest_fit = GENTRACK_TAKE(l, float, T);
-    tr->ref_desc = A ? GENTRACK_TAKE(l, float, T * A) : NULL;
-    tr->has_ref = GENTRACK_TAKE(l, uint8_t, T);
-    tr->nei = GENTRACK_TAKE(l, uint16_t, T * GENTRACK_MAX_NEIGHBOURS);
-    tr->n_nei = GENTRACK_TAKE(l, uint8_t, T);
-    tr->by_u = GENTRACK_TAKE(l, uint32_t, T);
-    tr->key_u = GENTRACK_TAKE(l, float, T);
+static void layout_size(layout_ctx *c, size_t off, size_t v)
+{
+    layout_member(c, off, &v, sizeof(v));
+}
 
-    /* the swarm state covers every track only when the batched describe
-     * callback needs it (see state.h) */
-    p->per_target = (uint32_t)S;
-    p->swarm_per_track = A ? 1u : 0u;
-    for (k = 0; k < 4; k++) {
-        p->x[k] = GENTRACK_TAKE(l, float, TS);
-        p->vx[k] = GENTRACK_TAKE(l, float, A ? TS : S);
-        p->bx[k] = GENTRACK_TAKE(l, float, A ? TS : S);
-        p->prev_x[k] = GENTRACK_TAKE(l, float, A ? TS : S);
+/* One sub-object of count elements when cond holds (else no space and a
+ * NULL member), one function per element type, so each pointer is stored
+ * as a pointer of its member's type. */
+#define LAYOUT_TAKER(name, type)                                                                             \
+    static void name(layout_ctx *c, size_t off, int cond, size_t count)                                      \
+    {                                                                                                        \
+        type *p = cond ? GENTRACK_TAKE(c->l, type, count) : NULL;                                            \
+        layout_member(c, off, &p, sizeof(p));                                                                \
     }
-    p->bfit = GENTRACK_TAKE(l, float, A ? TS : S);
-    p->desc = A ? GENTRACK_TAKE(l, float, TS * A) : NULL;
-    p->prev_desc = A ? GENTRACK_TAKE(l, float, TS * A) : NULL;
-    trk->boxes = A ? GENTRACK_TAKE(l, gentrack_rect, TS > D ? TS : D) : NULL;
+LAYOUT_TAKER(take_f32, float)
+LAYOUT_TAKER(take_u32, uint32_t)
+LAYOUT_TAKER(take_i32, int32_t)
+LAYOUT_TAKER(take_u16, uint16_t)
+LAYOUT_TAKER(take_u8, uint8_t)
+LAYOUT_TAKER(take_u64, uint64_t)
+LAYOUT_TAKER(take_box, gentrack_box)
+LAYOUT_TAKER(take_rect, gentrack_rect)
+LAYOUT_TAKER(take_pair, gentrack_pair)
+LAYOUT_TAKER(take_cell_rect, gentrack_cell_rect)
+LAYOUT_TAKER(take_cluster, gentrack_cluster)
+LAYOUT_TAKER(take_group_event, gentrack_group_event)
+LAYOUT_TAKER(take_track, gentrack_track)
+LAYOUT_TAKER(take_event, gentrack_event)
 
-    d->cap = (uint32_t)D;
-    d->box = GENTRACK_TAKE(l, gentrack_box, D);
-    d->conf = GENTRACK_TAKE(l, float, D);
-    d->cls = GENTRACK_TAKE(l, int32_t, D);
-    d->src = GENTRACK_TAKE(l, uint32_t, D);
-    d->track = GENTRACK_TAKE(l, int32_t, D);
-    d->desc = A ? GENTRACK_TAKE(l, float, D * A) : NULL;
-    d->has_desc = GENTRACK_TAKE(l, uint8_t, D);
-    trk->det_heap = GENTRACK_TAKE(l, uint32_t, D);
+/* the solver workspace: bytes, held as void * */
+static void take_bytes(layout_ctx *c, size_t off, size_t n)
+{
+    void *p = gentrack_layout_take(c->l, n, 1);
+    layout_member(c, off, &p, sizeof(p));
+}
 
-    /* global mode solves one masked problem, so its solver must take every
-     * track and every detection; the cluster modes need solver_capacity
-     * plus the sparse pair pool and the cluster tables */
-    as->K = (uint32_t)KA;
-    as->uf = global ? GENTRACK_TAKE(l, uint32_t, T + D) : NULL;
-    as->next = global ? GENTRACK_TAKE(l, uint32_t, T + D) : NULL;
-    as->head = global ? GENTRACK_TAKE(l, uint32_t, T + D) : NULL;
-    as->rows = GENTRACK_TAKE(l, uint32_t, KA);
-    as->cols = GENTRACK_TAKE(l, uint32_t, KA);
-    as->row_to_col = GENTRACK_TAKE(l, int32_t, KA);
-    as->cost = GENTRACK_TAKE(l, float, KA * KA);
-    as->det_r = GENTRACK_TAKE(l, float, D);
-    as->row_det = GENTRACK_TAKE(l, uint32_t, KA);
-    as->row_pos = GENTRACK_TAKE(l, uint32_t, KA);
-    as->row_cost = GENTRACK_TAKE(l, float, KA);
+#define AT(member) offsetof(gentrack_tracker, member)
+
+static void layout_tracks(layout_ctx *c, const gentrack_config *cfg)
+{
+    const size_t T = cfg->max_targets, H = cfg->history_len, A = cfg->descriptor_len;
+    layout_u32(c, AT(tracks.cap), (uint32_t)T);
+    take_u32(c, AT(tracks.id), 1, T);
+    take_box(c, AT(tracks.box), 1, T);
+    take_box(c, AT(tracks.prev), 1, T);
+    take_box(c, AT(tracks.pred), 1, T);
+    take_f32(c, AT(tracks.vel), 1, 4 * T);
+    take_f32(c, AT(tracks.pen), 1, T);
+    take_f32(c, AT(tracks.age), 1, T);
+    take_f32(c, AT(tracks.conf), 1, T);
+    take_u32(c, AT(tracks.hits), 1, T);
+    take_u32(c, AT(tracks.unmatched), 1, T);
+    take_f32(c, AT(tracks.lost), 1, T);
+    take_i32(c, AT(tracks.det), 1, T);
+    take_i32(c, AT(tracks.cls), 1, T);
+    take_u8(c, AT(tracks.kind), 1, T);
+    take_u8(c, AT(tracks.confirmed), 1, T);
+    take_u32(c, AT(tracks.cluster), 1, T);
+    take_u32(c, AT(tracks.group), 1, T);
+    take_box(c, AT(tracks.hist), 1, T * H);
+    take_u32(c, AT(tracks.hist_len), 1, T);
+    take_u32(c, AT(tracks.hist_head), 1, T);
+    take_box(c, AT(tracks.gbest), 1, T);
+    take_f32(c, AT(tracks.gbest_fit), 1, T);
+    take_f32(c, AT(tracks.ref_desc), A, T * A);
+    take_u8(c, AT(tracks.has_ref), 1, T);
+    take_u16(c, AT(tracks.nei), 1, T * GENTRACK_MAX_NEIGHBOURS);
+    take_u8(c, AT(tracks.n_nei), 1, T);
+    take_u32(c, AT(tracks.by_u), 1, T);
+    take_f32(c, AT(tracks.key_u), 1, T);
+}
+
+/* The swarm state covers every track only when the batched describe
+ * callback needs it (see state.h). */
+static void layout_particles(layout_ctx *c, const gentrack_config *cfg)
+{
+    const size_t T = cfg->max_targets, S = cfg->particles, A = cfg->descriptor_len, D = cfg->max_detections;
+    const size_t TS = T * S; /* limits keep this far from overflow */
+    const size_t SW = A ? TS : S;
+    int k;
+    layout_u32(c, AT(particles.per_target), (uint32_t)S);
+    layout_u32(c, AT(particles.swarm_per_track), A ? 1u : 0u);
+    for (k = 0; k < 4; k++) {
+        take_f32(c, AT(particles.x) + k * sizeof(float *), 1, TS);
+        take_f32(c, AT(particles.vx) + k * sizeof(float *), 1, SW);
+        take_f32(c, AT(particles.bx) + k * sizeof(float *), 1, SW);
+        take_f32(c, AT(particles.prev_x) + k * sizeof(float *), 1, SW);
+    }
+    take_f32(c, AT(particles.bfit), 1, SW);
+    take_f32(c, AT(particles.desc), A, TS * A);
+    take_f32(c, AT(particles.prev_desc), A, TS * A);
+    take_rect(c, AT(boxes), A, TS > D ? TS : D);
+}
+
+static void layout_dets(layout_ctx *c, const gentrack_config *cfg)
+{
+    const size_t D = cfg->max_detections, A = cfg->descriptor_len;
+    layout_u32(c, AT(dets.cap), (uint32_t)D);
+    take_box(c, AT(dets.box), 1, D);
+    take_f32(c, AT(dets.conf), 1, D);
+    take_i32(c, AT(dets.cls), 1, D);
+    take_u32(c, AT(dets.src), 1, D);
+    take_i32(c, AT(dets.track), 1, D);
+    take_f32(c, AT(dets.desc), A, D * A);
+    take_u8(c, AT(dets.has_desc), 1, D);
+    take_u32(c, AT(det_heap), 1, D);
+}
+
+/* Global mode solves one masked problem, so its solver must take every
+ * track and every detection; the cluster modes need solver_capacity plus
+ * the sparse pair pool and the cluster tables. */
+static void layout_assoc(layout_ctx *c, const gentrack_config *cfg)
+{
+    const size_t T = cfg->max_targets, D = cfg->max_detections, K = gentrack_solver_side(cfg);
+    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL, cl = !global;
+    const size_t KA = global ? (T > D ? T : D) : K;
+    const size_t ws_size = gentrack_assign_workspace_size((uint32_t)KA, (uint32_t)KA);
+    layout_u32(c, AT(assoc.K), (uint32_t)KA);
+    take_u32(c, AT(assoc.uf), global, T + D);
+    take_u32(c, AT(assoc.next), global, T + D);
+    take_u32(c, AT(assoc.head), global, T + D);
+    take_u32(c, AT(assoc.rows), 1, KA);
+    take_u32(c, AT(assoc.cols), 1, KA);
+    take_i32(c, AT(assoc.row_to_col), 1, KA);
+    take_f32(c, AT(assoc.cost), 1, KA * KA);
+    take_f32(c, AT(assoc.det_r), 1, D);
+    take_u32(c, AT(assoc.row_det), 1, KA);
+    take_u32(c, AT(assoc.row_pos), 1, KA);
+    take_f32(c, AT(assoc.row_cost), 1, KA);
     if (ws_size == 0)
-        l->overflow = 1;
-    as->ws = gentrack_layout_take(l, ws_size, 1);
-    as->ws_size = ws_size;
-    as->pairs = global ? NULL : GENTRACK_TAKE(l, gentrack_pair, T * K);
-    as->pair_off = global ? NULL : GENTRACK_TAKE(l, uint32_t, T + 1);
-    as->rowmin = global ? NULL : GENTRACK_TAKE(l, float, K);
-    as->rowarg = global ? NULL : GENTRACK_TAKE(l, int32_t, K);
-    as->rep = global ? NULL : GENTRACK_TAKE(l, float, D * GENTRACK_MAX_DET_CLUSTERS);
-    as->plain = global ? NULL : GENTRACK_TAKE(l, float, D * GENTRACK_MAX_DET_CLUSTERS);
-    as->keep = global ? NULL : GENTRACK_TAKE(l, uint32_t, D);
+        c->l->overflow = 1;
+    take_bytes(c, AT(assoc.ws), ws_size);
+    layout_size(c, AT(assoc.ws_size), ws_size);
+    take_pair(c, AT(assoc.pairs), cl, T * K);
+    take_u32(c, AT(assoc.pair_off), cl, T + 1);
+    take_f32(c, AT(assoc.rowmin), cl, K);
+    take_i32(c, AT(assoc.rowarg), cl, K);
+    take_f32(c, AT(assoc.rep), cl, D * GENTRACK_MAX_DET_CLUSTERS);
+    take_f32(c, AT(assoc.plain), cl, D * GENTRACK_MAX_DET_CLUSTERS);
+    take_u32(c, AT(assoc.keep), cl, D);
+}
 
-    cl->cap = (uint32_t)T;
-    cl->K = (uint32_t)K;
-    cl->trk_off = global ? NULL : GENTRACK_TAKE(l, uint32_t, T + 1);
-    cl->trk_idx = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    cl->det_off = global ? NULL : GENTRACK_TAKE(l, uint32_t, T + 1);
-    cl->det_n = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    cl->det_idx = global ? NULL : GENTRACK_TAKE(l, uint32_t, D * GENTRACK_MAX_DET_CLUSTERS);
-    cl->det_cl = global ? NULL : GENTRACK_TAKE(l, uint32_t, D * GENTRACK_MAX_DET_CLUSTERS);
-    cl->det_ncl = global ? NULL : GENTRACK_TAKE(l, uint8_t, D);
-    cl->rect = global ? NULL : GENTRACK_TAKE(l, float, 4 * T);
-    cl->split = global ? NULL : GENTRACK_TAKE(l, uint8_t, T);
-    cl->first_part = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
-    cl->n_parts = global ? NULL : GENTRACK_TAKE(l, uint32_t, GENTRACK_CLUSTER_GROUPS(T));
-    cl->key = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    cl->cells = global ? NULL : GENTRACK_TAKE(l, gentrack_cell_rect, T);
-    cl->trk_label = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    cl->by_x = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    cl->coord = global ? NULL : GENTRACK_TAKE(l, float, T > D ? T : D);
-    cl->out = global ? NULL : GENTRACK_TAKE(l, gentrack_cluster, T);
-    /* groups: each kept per cluster (<= T) or per previous group (<= T) */
-    trk->groups.prev = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    trk->groups.kept = global ? NULL : GENTRACK_TAKE(l, uint8_t, T);
-    trk->groups.fate = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    trk->groups.keys = global ? NULL : GENTRACK_TAKE(l, uint64_t, T);
-    trk->groups.count = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    trk->groups.best = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    trk->groups.best_n = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    trk->groups.gid = global ? NULL : GENTRACK_TAKE(l, uint32_t, T);
-    /* formed + split <= groups <= T / 2, merged + dissolved <= previous
-     * groups <= T / 2, joined and left <= one each per track: 3 T */
-    trk->group_event_cap = global ? 0u : (uint32_t)(3u * T);
-    trk->out_group_events = global ? NULL : GENTRACK_TAKE(l, gentrack_group_event, 3u * T);
+static void layout_clusters(layout_ctx *c, const gentrack_config *cfg)
+{
+    const size_t T = cfg->max_targets, D = cfg->max_detections, K = gentrack_solver_side(cfg);
+    const int cl = cfg->assoc_mode != GENTRACK_ASSOC_GLOBAL;
+    layout_u32(c, AT(clusters.cap), (uint32_t)T);
+    layout_u32(c, AT(clusters.K), (uint32_t)K);
+    take_u32(c, AT(clusters.trk_off), cl, T + 1);
+    take_u32(c, AT(clusters.trk_idx), cl, T);
+    take_u32(c, AT(clusters.det_off), cl, T + 1);
+    take_u32(c, AT(clusters.det_n), cl, T);
+    take_u32(c, AT(clusters.det_idx), cl, D * GENTRACK_MAX_DET_CLUSTERS);
+    take_u32(c, AT(clusters.det_cl), cl, D * GENTRACK_MAX_DET_CLUSTERS);
+    take_u8(c, AT(clusters.det_ncl), cl, D);
+    take_f32(c, AT(clusters.rect), cl, 4 * T);
+    take_u8(c, AT(clusters.split), cl, T);
+    take_u32(c, AT(clusters.first_part), cl, GENTRACK_CLUSTER_GROUPS(T));
+    take_u32(c, AT(clusters.n_parts), cl, GENTRACK_CLUSTER_GROUPS(T));
+    take_u32(c, AT(clusters.key), cl, T);
+    take_cell_rect(c, AT(clusters.cells), cl, T);
+    take_u32(c, AT(clusters.trk_label), cl, T);
+    take_u32(c, AT(clusters.by_x), cl, T);
+    take_f32(c, AT(clusters.coord), cl, T > D ? T : D);
+    take_cluster(c, AT(clusters.out), cl, T);
+}
 
-    gentrack_grid_layout(l, &trk->grid, cfg->image_width, cfg->image_height, cfg->grid_cell);
-    trk->remove = GENTRACK_TAKE(l, uint8_t, T);
-    trk->out_tracks = GENTRACK_TAKE(l, gentrack_track, T);
-    trk->event_cap = event_capacity(cfg);
-    trk->out_events = GENTRACK_TAKE(l, gentrack_event, trk->event_cap);
+/* Groups: each kept per cluster (<= T) or per previous group (<= T). Group
+ * events: formed + split <= groups <= T / 2, merged + dissolved <= previous
+ * groups <= T / 2, joined and left <= one each per track: 3 T. */
+static void layout_groups(layout_ctx *c, const gentrack_config *cfg)
+{
+    const size_t T = cfg->max_targets;
+    const int cl = cfg->assoc_mode != GENTRACK_ASSOC_GLOBAL;
+    take_u32(c, AT(groups.prev), cl, T);
+    take_u8(c, AT(groups.kept), cl, T);
+    take_u32(c, AT(groups.fate), cl, T);
+    take_u64(c, AT(groups.keys), cl, T);
+    take_u32(c, AT(groups.count), cl, T);
+    take_u32(c, AT(groups.best), cl, T);
+    take_u32(c, AT(groups.best_n), cl, T);
+    take_u32(c, AT(groups.gid), cl, T);
+    layout_u32(c, AT(group_event_cap), cl ? (uint32_t)(3u * T) : 0u);
+    take_group_event(c, AT(out_group_events), cl, 3u * T);
+}
+
+/* The grid places into a small scratch in CHECK mode (it writes only its
+ * pointers there), compared member by member with the live grid. */
+static void layout_grid(layout_ctx *c, const gentrack_config *cfg)
+{
+    gentrack_grid g;
+    const gentrack_grid *live;
+    memset(&g, 0, sizeof(g));
+    gentrack_grid_layout(c->l, c->dst ? &c->dst->grid : &g, cfg->image_width, cfg->image_height, cfg->grid_cell);
+    if (!c->chk)
+        return;
+    live = &c->chk->grid;
+    if (g.bits != live->bits || g.labels != live->labels || g.parent != live->parent ||
+        live->cell != cfg->grid_cell || live->cols != (cfg->image_width + cfg->grid_cell - 1u) / cfg->grid_cell ||
+        live->rows != (cfg->image_height + cfg->grid_cell - 1u) / cfg->grid_cell ||
+        live->words_per_row != (live->cols + 31u) / 32u || live->block_cols != (live->cols + 1u) / 2u ||
+        live->label_cap != gentrack_grid_label_capacity(live->cols, live->rows))
+        c->l->corrupt = 1;
+}
+
+static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentrack_tracker *dst,
+                           const gentrack_tracker *chk)
+{
+    const size_t T = cfg->max_targets;
+    layout_ctx c;
+    c.l = l;
+    c.dst = dst;
+    c.chk = chk;
+    /* the header comes first, at the start of the arena */
+    (void)GENTRACK_TAKE(l, gentrack_tracker, 1);
+    layout_tracks(&c, cfg);
+    layout_particles(&c, cfg);
+    layout_dets(&c, cfg);
+    layout_assoc(&c, cfg);
+    layout_clusters(&c, cfg);
+    layout_groups(&c, cfg);
+    layout_grid(&c, cfg);
+    take_u8(&c, AT(remove), 1, T);
+    take_track(&c, AT(out_tracks), 1, T);
+    layout_u32(&c, AT(event_cap), event_capacity(cfg));
+    take_event(&c, AT(out_events), 1, event_capacity(cfg));
 }
 
 size_t gentrack_mem_size(const gentrack_config *cfg)
 {
     gentrack_layout l;
-    gentrack_tracker scratch;
 
     if (gentrack_config_validate(cfg) != GENTRACK_OK)
         return 0;
     gentrack_layout_begin(&l, GENTRACK_LAYOUT_SIZE, NULL, 0);
-    tracker_layout(&l, cfg, &scratch);
+    tracker_layout(&l, cfg, NULL, NULL);
     return gentrack_layout_end(&l);
 }
 
@@ -212,7 +325,7 @@ gentrack_status gentrack_init(gentrack_tracker **out, const gentrack_config *cfg
 {
     gentrack_status st;
     gentrack_layout l;
-    gentrack_tracker tmp, *trk;
+    gentrack_tracker *trk;
     size_t need;
 
     if (out)
@@ -230,23 +343,21 @@ gentrack_status gentrack_init(gentrack_tracker **out, const gentrack_config *cfg
     if (size < need)
         return GENTRACK_ERR_MEM_TOO_SMALL;
 
-    /* Lay out into a local header first, then copy it to the start of the
-     * arena, so a failure never leaves a half-written tracker behind. The
-     * arena starts all zero: its bytes then depend on nothing but the
-     * inputs, so saved images and copies of equal trackers are equal. */
-    memset(&tmp, 0, sizeof(tmp));
+    /* The arena starts all zero: its bytes then depend on nothing but the
+     * inputs, so saved images and copies of equal trackers are equal. The
+     * layout writes the header in place; the magic comes last, so a tracker
+     * is never valid half-written. */
     memset(mem, 0, need);
-    gentrack_layout_begin(&l, GENTRACK_LAYOUT_PLACE, mem, need);
-    tracker_layout(&l, cfg, &tmp);
-    if (gentrack_layout_end(&l) != need)
-        return GENTRACK_ERR_OVERFLOW; /* unreachable: same routine as mem_size */
-    tmp.magic = GENTRACK_MAGIC;
-    tmp.sub_objects = l.objects;
-    tmp.arena_size = need;
-    tmp.arena = mem;
-    tmp.cfg = *cfg;
     trk = (gentrack_tracker *)mem;
-    memcpy(trk, &tmp, sizeof(tmp));
+    gentrack_layout_begin(&l, GENTRACK_LAYOUT_PLACE, mem, need);
+    tracker_layout(&l, cfg, trk, NULL);
+    if (gentrack_layout_end(&l) != need)
+        return GENTRACK_ERR_OVERFLOW; /* unreachable: same routine as mem_size; magic still 0 */
+    trk->sub_objects = l.objects;
+    trk->arena_size = need;
+    trk->arena = mem;
+    trk->cfg = *cfg;
+    trk->magic = GENTRACK_MAGIC;
     tracker_clear_state(trk);
     *out = trk;
     return GENTRACK_OK;
@@ -289,7 +400,6 @@ static int tracks_ok(const gentrack_tracker *trk)
 gentrack_status gentrack_check(const gentrack_tracker *trk)
 {
     gentrack_layout l;
-    gentrack_tracker expect;
 
     if (!trk)
         return GENTRACK_ERR_NULL;
@@ -299,30 +409,12 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
      * from it is trusted, so the walk below never reads past the arena */
     if (gentrack_mem_size(&trk->cfg) != trk->arena_size)
         return GENTRACK_ERR_CORRUPT;
-    memset(&expect, 0, sizeof(expect));
-    /* CHECK mode only reads the arena: the cast drops const for the walk's
-     * pointer arithmetic, nothing is written. */
+    /* every pointer and constant must be what the layout puts there, member
+     * by member; CHECK mode only reads the arena (the cast drops const for
+     * the walk's pointer arithmetic, nothing is written) */
     gentrack_layout_begin(&l, GENTRACK_LAYOUT_CHECK, (void *)(uintptr_t)trk, trk->arena_size);
-    tracker_layout(&l, &trk->cfg, &expect);
+    tracker_layout(&l, &trk->cfg, NULL, trk);
     if (l.overflow || l.corrupt || l.used != trk->arena_size || l.objects != trk->sub_objects)
-        return GENTRACK_ERR_CORRUPT;
-    /* every pointer must be where the layout puts it; the dynamic counts are
-     * copied over first so the comparison covers pointers only */
-    expect.tracks.n = trk->tracks.n;
-    expect.dets.n = trk->dets.n;
-    expect.clusters.n = trk->clusters.n;
-    expect.clusters.n_by_x = trk->clusters.n_by_x;
-    expect.clusters.max_cells_w = trk->clusters.max_cells_w;
-    if (memcmp(&expect.tracks, &trk->tracks, sizeof(expect.tracks)) != 0 ||
-        memcmp(&expect.particles, &trk->particles, sizeof(expect.particles)) != 0 ||
-        memcmp(&expect.dets, &trk->dets, sizeof(expect.dets)) != 0 ||
-        memcmp(&expect.assoc, &trk->assoc, sizeof(expect.assoc)) != 0 ||
-        memcmp(&expect.clusters, &trk->clusters, sizeof(expect.clusters)) != 0 ||
-        expect.grid.bits != trk->grid.bits || expect.grid.labels != trk->grid.labels ||
-        expect.grid.parent != trk->grid.parent || expect.det_heap != trk->det_heap ||
-        expect.remove != trk->remove || expect.boxes != trk->boxes ||
-        expect.out_tracks != trk->out_tracks || expect.out_events != trk->out_events ||
-        expect.event_cap != trk->event_cap)
         return GENTRACK_ERR_CORRUPT;
     /* next_id 0 means every id was given (births stop); otherwise it lies
      * on the id_base + k * id_stride lattice */
@@ -330,11 +422,9 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
         (trk->next_id != 0 && (trk->next_id < trk->cfg.id_base ||
                                (trk->next_id - trk->cfg.id_base) % trk->cfg.id_stride != 0)))
         return GENTRACK_ERR_CORRUPT;
-    /* the grid's dimensions follow from the config */
-    if (trk->grid.cell != trk->cfg.grid_cell ||
-        trk->grid.cols != (trk->cfg.image_width + trk->cfg.grid_cell - 1u) / trk->cfg.grid_cell ||
-        trk->grid.rows != (trk->cfg.image_height + trk->cfg.grid_cell - 1u) / trk->cfg.grid_cell ||
-        trk->grid.words_per_row != (trk->grid.cols + 31u) / 32u)
+    /* the other counts within their capacities */
+    if (trk->clusters.n > trk->clusters.cap || trk->groups.n_prev > trk->tracks.cap ||
+        trk->grid.n_labels > trk->grid.label_cap)
         return GENTRACK_ERR_CORRUPT;
     return GENTRACK_OK;
 }

@@ -715,6 +715,68 @@ static void test_check_meaning(void **state)
     free(mem);
 }
 
+/* gentrack_check compares the header member by member with what the layout
+ * puts there: every pointer (the groups' too, which 0.1's memcmp of a few
+ * sub-structs never saw), every constant and every count, and never the
+ * padding between them. */
+static void test_check_members(void **state)
+{
+    gentrack_config c;
+    gentrack_result r;
+    gentrack_detection d[2] = {{50, 50, 40, 100, 0.9f, 0}, {100, 60, 40, 100, 0.9f, 0}};
+    void *mem;
+    gentrack_tracker *trk;
+    uint32_t keep;
+    float *fkeep;
+    (void)state;
+    gentrack_config_default(&c);
+    trk = open_small(&c, &mem);
+    assert_int_equal(gentrack_step(trk, d, 2, 1, &r), GENTRACK_OK);
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    trk->groups.gid += 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->groups.gid -= 1;
+    fkeep = trk->particles.x[3];
+    trk->particles.x[3] = trk->particles.x[2];
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->particles.x[3] = fkeep;
+    trk->out_group_events = NULL;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->out_group_events = (gentrack_group_event *)(void *)trk->out_events; /* wrong, not NULL */
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    assert_int_equal(gentrack_reset(trk), GENTRACK_ERR_CORRUPT);
+    free(mem);
+
+    trk = open_small(&c, &mem);
+    assert_int_equal(gentrack_step(trk, d, 2, 1, &r), GENTRACK_OK);
+    keep = trk->event_cap;
+    trk->event_cap = keep + 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->event_cap = keep;
+    trk->assoc.ws_size += 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->assoc.ws_size -= 1;
+    trk->grid.label_cap += 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->grid.label_cap -= 1;
+    keep = trk->clusters.n;
+    trk->clusters.n = trk->clusters.cap + 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->clusters.n = keep;
+    keep = trk->grid.n_labels;
+    trk->grid.n_labels = trk->grid.label_cap + 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->grid.n_labels = keep;
+    keep = trk->groups.n_prev;
+    trk->groups.n_prev = trk->tracks.cap + 1;
+    assert_int_equal(gentrack_check(trk), GENTRACK_ERR_CORRUPT);
+    trk->groups.n_prev = keep;
+    assert_int_equal(gentrack_check(trk), GENTRACK_OK);
+    /* put back, the tracker steps on */
+    assert_int_equal(gentrack_step(trk, d, 2, 2, &r), GENTRACK_OK);
+    free(mem);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -735,6 +797,7 @@ int main(void)
         cmocka_unit_test(test_removed_reasons),
         cmocka_unit_test(test_remove_and_add),
         cmocka_unit_test(test_check_meaning),
+        cmocka_unit_test(test_check_members),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

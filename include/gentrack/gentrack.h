@@ -432,7 +432,9 @@ GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_init(gentrack_tracker *
 
 /* Forgets every track, ids and frame numbers, and re-seeds the PRNG with the
  * configured seed, so the tracker behaves exactly as after gentrack_init()
- * except that an installed appearance callback stays installed. */
+ * except that an installed appearance callback stays installed. Runs
+ * gentrack_check() first: a corrupt tracker gives GENTRACK_ERR_CORRUPT and
+ * is left as it is (re-initialise the arena instead). */
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_reset(gentrack_tracker *trk);
 
 /* The configuration the tracker was initialised with (NULL for NULL). */
@@ -445,12 +447,15 @@ GENTRACK_API const gentrack_config *gentrack_get_config(const gentrack_tracker *
  * history rings within history_len, detection indices and neighbour counts
  * within their capacities, counts within capacities) and, in builds with
  * guards (GENTRACK_GUARDS, on when assertions are), that no guard byte
- * between sub-objects was overwritten. GENTRACK_OK or GENTRACK_ERR_CORRUPT.
- * Linear in the live tracks (and the arena's sub-objects).
+ * between sub-objects was overwritten. Pointers and constants are compared
+ * member by member, never padding. GENTRACK_OK or GENTRACK_ERR_CORRUPT.
+ * Linear in the live tracks (and the arena's sub-objects); a few hundred
+ * bytes of stack.
  */
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_check(const gentrack_tracker *trk);
 
-/* Diagnostics counters, cumulative since init or reset. */
+/* Facts about the arena, fixed at init (the per-frame counters are in
+ * gentrack_result.counters). */
 typedef struct gentrack_diagnostics {
     size_t arena_bytes;         /* bytes of the arena in use (= gentrack_mem_size()) */
     uint32_t guard_bytes;       /* guard bytes per sub-object (0 in release builds) */
