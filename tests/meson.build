@@ -30,11 +30,40 @@ foreach name, src : unit_tests
   test(name, exe, suite : 'unit', timeout : 300)
 endforeach
 
+# The portable count-trailing-zeros of grid.c (GENTRACK_PORTABLE_CTZ, what
+# compilers without __builtin_ctz get): the grid suite again with grid.c
+# compiled in with the fallback forced (an object given to the linker wins
+# over the archive's grid.o, which is then never pulled), and ctz32() itself
+# against __builtin_ctz.
+portable_ctz_args = test_c_args + ['-DGENTRACK_PORTABLE_CTZ=1']
+exe = executable('test_grid_portable_ctz', 'test_grid.c', '../src/grid.c',
+  dependencies : [gentrack_internal_dep, cmocka_dep],
+  c_args : portable_ctz_args)
+test('grid-portable-ctz', exe, suite : ['unit', 'portable'], timeout : 300)
+exe = executable('test_ctz', 'test_ctz.c',
+  dependencies : [gentrack_internal_dep, cmocka_dep],
+  c_args : portable_ctz_args)
+test('ctz', exe, suite : ['unit', 'portable'], timeout : 300)
+
+# Two trackers in two threads, bit-identical to the same runs one after the
+# other (no shared mutable state); tests/run_all.sh also runs it under
+# ThreadSanitizer.
+threads_dep = dependency('threads', required : false)
+if threads_dep.found()
+  exe = executable('test_threads', 'test_threads.c', 'scene.c',
+    dependencies : [gentrack_dep, cmocka_dep, threads_dep],
+    c_args : test_c_args)
+  test('threads', exe, suite : 'threads', timeout : 300)
+endif
+
 # Every public header compiles on its own, as C99 and as C++.
 header_c = executable('test_header_c', 'header_only.c',
   dependencies : gentrack_dep)
 test('header-c99', header_c, suite : 'headers')
-if add_languages('cpp', required : false, native : false)
+# (A C++ compiler that cannot link, like g++ -m32 without g++-multilib in
+# the 32-bit build, skips it.)
+if (add_languages('cpp', required : false, native : false) and
+    meson.get_compiler('cpp').links('int main() { return 0; }', name : 'C++ programs link'))
   header_cpp = executable('test_header_cpp', 'header_only.cpp',
     dependencies : gentrack_dep, override_options : ['cpp_std=c++11'])
   test('header-c++', header_cpp, suite : 'headers')
@@ -60,8 +89,10 @@ if valgrind.found()
     timeout_multiplier : 10,
     # the symbol checks and the TrackEval wrapper test are scripts, not our code;
     # OpenCV's thread pools keep memory valgrind calls lost, so tests that run
-    # OpenCV (suite opencv) are checked by the ASan build instead
-    exclude_suites : ['symbols', 'scripts', 'opencv'])
+    # OpenCV (suite opencv) are checked by the ASan build instead; the
+    # portable-ctz builds (suite portable) differ from the grid suite only in
+    # ctz32's arithmetic, so memcheck would see the same code again
+    exclude_suites : ['symbols', 'scripts', 'opencv', 'portable'])
 endif
 
 # The tools' own tests (C++17), when the tools are built.

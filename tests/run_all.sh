@@ -7,6 +7,8 @@
 #   2. debug build: the library's suites with arena guard bytes compiled in;
 #   3. ASan + UBSan build: everything but the scripts;
 #   4. a consumer project that pulls gentrack in as a Meson subproject;
+#      two trackers in two threads under ThreadSanitizer; a 32-bit (i386)
+#      build with its unit, header and symbol tests;
 #   5. the library alone for Cortex-M7 (arm-none-eabi, newlib): built, its
 #      heap/stdio symbol check, and its code and data size.
 # Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
@@ -74,6 +76,60 @@ ln -s "$(pwd)" "$root/consumer-src/subprojects/gentrack"
 setup "$root/consumer" "$root/consumer-src"
 ninja -C "$root/consumer"
 run_suite "$root/consumer"
+
+step "ThreadSanitizer: two trackers in two threads"
+# tests/test_threads.c: two trackers run at once, then one after the other,
+# with bit-identical results; TSan reports any access the two threads share.
+# TSan needs its runtime (libtsan) and a memory layout it knows: on a kernel
+# whose mmap randomisation it does not expect it dies before main ("FATAL:
+# ThreadSanitizer: unexpected memory mapping"). A probe decides: as is, with
+# ASLR off (setarch -R), or skipped.
+printf 'int main(void) { return 0; }\n' >"$root/tsan-probe.c"
+tsan_wrap="" tsan_skip=""
+if ! ${CC:-cc} -fsanitize=thread "$root/tsan-probe.c" -o "$root/tsan-probe" 2>/dev/null; then
+    tsan_skip="${CC:-cc} -fsanitize=thread does not link (no libtsan)"
+elif ! "$root/tsan-probe" >/dev/null 2>"$root/tsan-probe.err"; then
+    if setarch "$(uname -m)" -R "$root/tsan-probe" >/dev/null 2>&1; then
+        tsan_wrap="setarch $(uname -m) -R"
+        echo "TSan needs ASLR off here: running under $tsan_wrap"
+    else
+        tsan_skip="TSan cannot run here, not even under setarch -R: $(head -n 1 "$root/tsan-probe.err")"
+    fi
+fi
+if [ -n "$tsan_skip" ]; then
+    echo "$tsan_skip: skipping"
+    skipped=$((skipped + 1))
+else
+    setup "$root/tsan" -Db_sanitize=thread -Dbuildtype=debug -Dtools=disabled -Dtests=enabled
+    ninja -C "$root/tsan" tests/test_threads
+    if [ -n "$tsan_wrap" ]; then
+        # (run_suite cannot pass a wrapper: meson names the log after it)
+        TSAN_OPTIONS=halt_on_error=1 meson test -C "$root/tsan" --print-errorlogs --no-rebuild \
+            --wrapper "$tsan_wrap" threads || { count "$root/tsan" setarch; summary; exit 1; }
+        count "$root/tsan" setarch
+    else
+        TSAN_OPTIONS=halt_on_error=1 run_suite "$root/tsan" "" --no-rebuild threads
+    fi
+fi
+
+step "32-bit build (i386)"
+# 32-bit pointers and size_t: every test of the build (unit, portable-ctz,
+# threads, headers, symbols) with asserts and guard bytes on. Needs
+# gcc-multilib and libcmocka-dev:i386 (.ci/install-deps.sh); the tools need
+# OpenCV, which is not installed for i386. See cross/i686-linux-gnu.ini.
+printf 'int main(void) { return 0; }\n' >"$root/m32-probe.c"
+if ! gcc -m32 "$root/m32-probe.c" -o "$root/m32-probe" 2>/dev/null; then
+    echo "gcc -m32 does not link (gcc-multilib not installed): skipping (run .ci/install-deps.sh)"
+    skipped=$((skipped + 1))
+elif ! PKG_CONFIG_LIBDIR=/usr/lib/i386-linux-gnu/pkgconfig pkg-config --exists cmocka; then
+    echo "no i386 cmocka (libcmocka-dev:i386 not installed): skipping (run .ci/install-deps.sh)"
+    skipped=$((skipped + 1))
+else
+    setup "$root/i386" --native-file cross/i686-linux-gnu.ini -Dbuildtype=debugoptimized \
+        -Dtests=enabled -Dtools=disabled -Dexamples=disabled
+    ninja -C "$root/i386"
+    run_suite "$root/i386"
+fi
 
 step "Cortex-M7 library (arm-none-eabi)"
 if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
