@@ -30,7 +30,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->assoc_mode = GENTRACK_ASSOC_AUTO;
     cfg->region_cols = 3;
     cfg->region_rows = 2;
-    cfg->shared_top_n = 0;
+    cfg->shared_top_n = 1; /* the paper's mutual-best rule */
 
     /* time and motion: defaults in seconds, so they hold at any frame rate
      * (docs/parameters.md says which depart from the paper and why) */
@@ -157,7 +157,8 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         return GENTRACK_ERR_CFG_GRID_CELL;
     cols = (cfg->image_width + cfg->grid_cell - 1) / cfg->grid_cell;
     rows = (cfg->image_height + cfg->grid_cell - 1) / cfg->grid_cell;
-    if (gentrack_grid_label_capacity(cols, rows) > GENTRACK_GRID_LABEL_LIMIT)
+    /* the capacity counts entry 0 too: labels are 1 .. capacity - 1 */
+    if (gentrack_grid_label_capacity(cols, rows) - 1u > GENTRACK_GRID_LABEL_LIMIT)
         return GENTRACK_ERR_CFG_GRID_CELL;
     if (cfg->solver_capacity > GENTRACK_SOLVER_LIMIT)
         return GENTRACK_ERR_CFG_SOLVER_CAPACITY;

@@ -85,6 +85,19 @@ static void test_capacities(void **state)
     EXPECT(grid_cell, 0, GENTRACK_ERR_CFG_GRID_CELL);
     EXPECT(grid_cell, 1081, GENTRACK_ERR_CFG_GRID_CELL); /* larger than the image */
     EXPECT(grid_cell, 1, GENTRACK_ERR_CFG_GRID_CELL);    /* 1920x1080 cells: too many labels */
+    {
+        /* the limit is GENTRACK_GRID_LABEL_LIMIT labels, not one fewer:
+         * 255 x 257 2x2 blocks = 65,535 labels fit, 256 x 256 do not */
+        gentrack_config g = base();
+        g.grid_cell = 1;
+        g.image_width = 510;
+        g.image_height = 514;
+        assert_int_equal(gentrack_config_validate(&g), GENTRACK_OK);
+        assert_true(gentrack_mem_size(&g) > 0); /* and the grid places it */
+        g.image_width = 512;
+        g.image_height = 512;
+        assert_int_equal(gentrack_config_validate(&g), GENTRACK_ERR_CFG_GRID_CELL);
+    }
     EXPECT(solver_capacity, GENTRACK_SOLVER_LIMIT + 1, GENTRACK_ERR_CFG_SOLVER_CAPACITY);
     EXPECT(weak_max_age_s, 0.0f, GENTRACK_ERR_CFG_MAX_AGE);
     EXPECT(weak_max_age_s, -1.0f, GENTRACK_ERR_CFG_MAX_AGE);

@@ -224,7 +224,10 @@ typedef struct gentrack_config {
     uint32_t assoc_mode;        /* gentrack_assoc_mode (section 2.2) */
     uint32_t region_cols;       /* region mode (and auto's split): image split into cols x rows */
     uint32_t region_rows;
-    uint32_t shared_top_n;      /* shared detections: tracks compared per cluster (0: all valid) */
+    uint32_t shared_top_n;      /* shared detections (section 2.2.3): a track counts for a cluster's
+                                   representative cost only if it is among the detection's top_n
+                                   lowest-cost tracks there. 1, the default: the paper's mutual-best
+                                   rule; n > 1: looser; 0: any valid track (not the paper's rule) */
 
     /* time and motion (beyond the paper; velocity_model = REGRESSION and coast_model = PAPER give
      * the paper's form, see docs/parameters.md) */
@@ -584,8 +587,9 @@ typedef struct gentrack_counters {
     uint32_t cost_evaluations;      /* full eq.5 costs computed (valid pairs) */
     uint32_t problems;              /* assignment problems solved */
     uint32_t largest_problem;       /* max(rows, cols) of the largest one */
-    uint32_t solver_overflows;      /* cluster modes: clusters that had to leave detections out (more
-                                       than solver_capacity, or a detection in too many clusters) */
+    uint32_t solver_overflows;      /* cluster modes: what had to be left out, counted once per cluster
+                                       with more detections than solver_capacity and once per detection
+                                       touching more than GENTRACK_MAX_DET_CLUSTERS clusters */
     uint32_t appearance_calls;      /* descriptor callback invocations */
     uint32_t appearance_failures;   /* callback returned non-zero */
     uint32_t events_dropped;        /* events beyond the event buffer (never with the default sizing) */
