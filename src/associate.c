@@ -314,6 +314,7 @@ void gentrack_associate_costs(const gentrack_config *cfg, gentrack_tracks *tr, c
     resolve_shared(cfg, d, cl, sc);
 }
 
+#if GENTRACK_TESTING
 void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *tr,
                                   const gentrack_particles *p, gentrack_dets *d, gentrack_clusters *cl,
                                   gentrack_assoc_scratch *sc, gentrack_counters *ctr)
@@ -321,6 +322,7 @@ void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *t
     gentrack_associate_costs(cfg, tr, p, d, cl, sc, ctr);
     gentrack_associate_assign(cfg, tr, d, cl, sc, ctr);
 }
+#endif
 
 void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
                                gentrack_clusters *cl, gentrack_assoc_scratch *sc, gentrack_counters *ctr)

@@ -46,6 +46,7 @@ typedef struct gentrack_assoc_scratch {
     uint32_t *keep;         /* D: the cluster a detection stays in */
 } gentrack_assoc_scratch;
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* Cluster-aware association (section 2.2, stages 2-4) over the clusters of
  * gentrack_cluster_build: eq.12 mask and sparse eq.5 costs per cluster,
  * shared detections resolved by representative costs, one assignment per
@@ -54,6 +55,7 @@ typedef struct gentrack_assoc_scratch {
 void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *tr,
                                   const gentrack_particles *p, gentrack_dets *d, gentrack_clusters *cl,
                                   gentrack_assoc_scratch *sc, gentrack_counters *ctr);
+#endif
 
 /* Stages 2-3: clears the matches, costs the valid pairs of every cluster
  * and resolves the shared detections. */

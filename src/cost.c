@@ -31,10 +31,12 @@ int gentrack_pair_within(const gentrack_config *cfg, const gentrack_box *track, 
     return gentrack_hypotf(det->u - track->u, det->v - track->v) <= r;
 }
 
+#if GENTRACK_TESTING
 int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det)
 {
     return gentrack_box_valid(track) && gentrack_pair_within(cfg, track, det, gentrack_mask_radius(cfg, det));
 }
+#endif
 
 float gentrack_motion_cost(const gentrack_config *cfg, const gentrack_box *particle, const gentrack_box *det)
 {

@@ -5,11 +5,13 @@
 #include "gentrack/gentrack.h"
 #include "state.h"
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* eq.12: 1 when the track's reference centre lies within lambda_D * diagonal
  * of the detection from the detection's centre and (size_gate > 0) neither
  * height exceeds size_gate times the other, else 0 (also for invalid boxes).
  * The reference is the track's prediction for this frame. */
 int gentrack_pair_valid(const gentrack_config *cfg, const gentrack_box *track, const gentrack_box *det);
+#endif
 
 /* The two halves of gentrack_pair_valid, for a mask over many pairs: the
  * detection's radius lambda_D * diagonal (0 for an invalid detection),

@@ -222,10 +222,12 @@ void gentrack_grid_clear(gentrack_grid *g)
         memset(g->bits, 0, (size_t)g->rows * g->words_per_row * sizeof *g->bits);
 }
 
+#if GENTRACK_TESTING
 uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float inflate)
 {
     return gentrack_grid_mark_box_cells(g, b, inflate, NULL);
 }
+#endif
 
 uint32_t gentrack_grid_mark_box_cells(gentrack_grid *g, const gentrack_box *b, float inflate,
                                       gentrack_cell_rect *cells)
@@ -279,12 +281,14 @@ uint32_t gentrack_grid_mark_box_cells(gentrack_grid *g, const gentrack_box *b, f
     return y1 - y0 + 1u;
 }
 
+#if GENTRACK_TESTING
 void gentrack_grid_set(gentrack_grid *g, uint32_t x, uint32_t y)
 {
     if (!bits_ok(g) || x >= g->cols || y >= g->rows)
         return;
     g->bits[(size_t)y * g->words_per_row + (x >> 5)] |= UINT32_C(1) << (x & 31u);
 }
+#endif
 
 int gentrack_grid_get(const gentrack_grid *g, uint32_t x, uint32_t y)
 {
@@ -489,6 +493,7 @@ void gentrack_label_set_insert(uint16_t *out, uint32_t *n, uint32_t cap, uint16_
     out[lo] = v;
 }
 
+#if GENTRACK_TESTING
 uint32_t gentrack_grid_labels_in_rect(const gentrack_grid *g, float x0, float y0, float x1,
                                       float y1, uint16_t *out, uint32_t cap, int *truncated)
 {
@@ -526,3 +531,4 @@ uint32_t gentrack_grid_labels_in_rect(const gentrack_grid *g, float x0, float y0
         *truncated = trunc;
     return n;
 }
+#endif

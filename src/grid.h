@@ -52,6 +52,7 @@ void gentrack_grid_layout(gentrack_layout *l, gentrack_grid *g, uint32_t width, 
 /* Clears every bit; n_labels becomes 0. */
 void gentrack_grid_clear(gentrack_grid *g);
 
+#if GENTRACK_TESTING /* only the tests call it */
 /*
  * eq.11: marks the cells covered by box b inflated by `inflate` * (w, h) on
  * each side, i.e. the closed box x in [x_lo, x_hi], y in [y_lo, y_hi] with
@@ -68,6 +69,7 @@ void gentrack_grid_clear(gentrack_grid *g);
  * non-finite, or the inflated box lies wholly outside the image).
  */
 uint32_t gentrack_grid_mark_box(gentrack_grid *g, const gentrack_box *b, float inflate);
+#endif
 
 /* Cells of a grid, inclusive: x0..x1, y0..y1. */
 typedef struct gentrack_cell_rect {
@@ -89,8 +91,10 @@ int gentrack_grid_cells_in(const gentrack_grid *g, float x0, float y0, float x1,
  * set already holds cap labels, keeps the cap smallest and sets *trunc. */
 void gentrack_label_set_insert(uint16_t *out, uint32_t *n, uint32_t cap, uint16_t v, int *trunc);
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* Sets or reads one cell (out of range: ignored / 0). */
 void gentrack_grid_set(gentrack_grid *g, uint32_t x, uint32_t y);
+#endif
 int gentrack_grid_get(const gentrack_grid *g, uint32_t x, uint32_t y);
 
 /* Two-pass 8-connected labelling; returns the number of clusters L. */
@@ -105,6 +109,7 @@ uint32_t gentrack_grid_label_at(const gentrack_grid *g, float px, float py);
  * cell's run (a word at a time). */
 uint32_t gentrack_grid_label_cell(const gentrack_grid *g, uint32_t x, uint32_t y);
 
+#if GENTRACK_TESTING /* only the tests call it */
 /*
  * Distinct labels of the occupied cells that intersect the closed pixel
  * rectangle [x0, x1] x [y0, y1] (clipped to the image as in mark_box),
@@ -116,5 +121,6 @@ uint32_t gentrack_grid_label_cell(const gentrack_grid *g, uint32_t x, uint32_t y
  */
 uint32_t gentrack_grid_labels_in_rect(const gentrack_grid *g, float x0, float y0, float x1,
                                       float y1, uint16_t *out, uint32_t cap, int *truncated);
+#endif
 
 #endif

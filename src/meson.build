@@ -34,6 +34,13 @@ endif
 # particle loops vectorise: sqrtf becomes one instruction and a select after
 # an arithmetic operation no longer has to stay a branch.
 gentrack_c_args += cc.get_supported_arguments('-ffp-contract=off', '-fno-math-errno', '-fno-trapping-math')
+# 32-bit x86 defaults to x87 maths, whose 80-bit intermediates round
+# differently (a size-gate ratio of exactly 1.3 fails there): SSE2 gives the
+# same single-precision floats as x86-64 and ARM. Pre-SSE2 CPUs are not
+# supported.
+if host_machine.cpu_family() == 'x86'
+  gentrack_c_args += cc.get_supported_arguments('-msse2', '-mfpmath=sse')
+endif
 if not get_option('status_strings')
   gentrack_c_args += '-DGENTRACK_NO_STATUS_STRINGS=1'
 endif
@@ -49,20 +56,23 @@ endif
 
 install_headers('../include/gentrack/gentrack.h', subdir : 'gentrack')
 
-# Internal objects are compiled once and shared by the libraries and by the
-# unit tests, which call internal functions directly.
+# The unit tests link the internal objects, which call internal functions
+# directly and also hold a few functions only the tests call (scalar
+# reference forms of the chunked kernels, single-cell grid setters, PCG
+# helpers), compiled in with GENTRACK_TESTING. The shipped library is the same
+# sources with the same flags, without them.
 gentrack_internal = static_library('gentrack_internal', gentrack_sources,
   include_directories : inc,
-  c_args : gentrack_c_args,
+  c_args : gentrack_c_args + ['-DGENTRACK_TESTING=1'],
   dependencies : m_dep,
   gnu_symbol_visibility : 'hidden',
   pic : host_machine.system() != 'none',
   install : false)
 
-gentrack_lib = build_target('gentrack',
+gentrack_lib = build_target('gentrack', gentrack_sources,
   target_type : lib_kind == 'both' ? 'both_libraries' : lib_kind + '_library',
-  objects : gentrack_internal.extract_all_objects(recursive : true),
   include_directories : inc,
+  c_args : gentrack_c_args,
   dependencies : m_dep,
   gnu_symbol_visibility : 'hidden',
   version : meson.project_version(),
@@ -79,6 +89,7 @@ meson.override_dependency('gentrack', gentrack_dep)
 gentrack_internal_dep = declare_dependency(
   link_with : gentrack_internal,
   include_directories : [inc, include_directories('.')],
+  compile_args : ['-DGENTRACK_TESTING=1'],
   dependencies : m_dep)
 
 pkg = import('pkgconfig')

@@ -8,7 +8,9 @@
 #include <emmintrin.h>
 #endif
 
+#if GENTRACK_TESTING
 static int finite_f(float x) { return fabsf(x) <= FLT_MAX; }
+#endif
 
 void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream)
 {
@@ -22,6 +24,7 @@ void gentrack_rng_seed(gentrack_rng *r, uint64_t seed, uint64_t stream)
     (void)gentrack_rng_u32(r);
 }
 
+#if GENTRACK_TESTING
 uint32_t gentrack_rng_below(gentrack_rng *r, uint32_t n)
 {
     uint64_t m;
@@ -42,7 +45,9 @@ uint32_t gentrack_rng_below(gentrack_rng *r, uint32_t n)
     }
     return (uint32_t)(m >> 32);
 }
+#endif
 
+#if GENTRACK_TESTING
 float gentrack_rng_uniform(gentrack_rng *r, float lo, float hi)
 {
     /* draw first so every call consumes exactly one output */
@@ -72,7 +77,9 @@ float gentrack_rng_uniform(gentrack_rng *r, float lo, float hi)
         x = nextafterf(hi, lo);
     return x;
 }
+#endif
 
+#if GENTRACK_TESTING
 float gentrack_rng_symmetric(gentrack_rng *r, float a)
 {
     const uint32_t k = gentrack_rng_u32(r) >> 8; /* one draw, whatever a is */
@@ -91,6 +98,7 @@ float gentrack_rng_symmetric(gentrack_rng *r, float a)
         x = -nextafterf(a, 0.0f);
     return x;
 }
+#endif
 
 void gentrack_lanes_seed(gentrack_lanes *l, uint64_t seed, uint64_t stream)
 {

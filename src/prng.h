@@ -42,8 +42,10 @@ static inline uint32_t gentrack_rng_u32(gentrack_rng *r)
     return (xorshifted >> rot) | (xorshifted << ((0u - rot) & 31u));
 }
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* Unbiased integer in [0, n); returns 0 when n == 0. */
 uint32_t gentrack_rng_below(gentrack_rng *r, uint32_t n);
+#endif
 
 /* Float in [0, 1): the top 24 bits, so every value is exact in float32
  * (k * 2^-24 < 1). unit, uniform and symmetric consume exactly one u32 per
@@ -53,13 +55,17 @@ static inline float gentrack_rng_unit(gentrack_rng *r)
     return (float)(gentrack_rng_u32(r) >> 8) * 0x1p-24f;
 }
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* Float in [lo, hi). lo == hi returns lo; lo > hi is swapped; a non-finite
  * bound returns the other bound if it is finite, otherwise 0. The result is
  * clamped so it never reaches hi through rounding. */
 float gentrack_rng_uniform(gentrack_rng *r, float lo, float hi);
+#endif
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* Float in (-a, a), the perturbation U of eq.1; a <= 0 or non-finite gives 0. */
 float gentrack_rng_symmetric(gentrack_rng *r, float a);
+#endif
 
 /*
  * Lane generator for the particle stages: GENTRACK_RNG_LANES independent

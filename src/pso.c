@@ -97,6 +97,7 @@ static int norm_ok(float d_om)
     return d_om > 0.0f && isfinite(d_om);
 }
 
+#if GENTRACK_TESTING
 float gentrack_fitness_motion(const float a[4], const float b[4], float d_om)
 {
     float s = 0.0f;
@@ -109,6 +110,7 @@ float gentrack_fitness_motion(const float a[4], const float b[4], float d_om)
     }
     return motion_fit(s, d_om);
 }
+#endif
 
 float gentrack_cosine(const float *a, const float *b, uint32_t n)
 {
@@ -199,6 +201,7 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
         out[s] = (cfg->social_position_weight * sp[s] + cfg->social_velocity_weight * sv[s]) / (float)n;
 }
 
+#if GENTRACK_TESTING
 float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float x[4])
 {
     const chunk_pos pos = {{&x[0], &x[1], &x[2], &x[3]}};
@@ -208,6 +211,7 @@ float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float
     social_chunk(c, t, &pos, 1, &k, &out);
     return out;
 }
+#endif
 
 /* eq.3 f_m of m positions against one reference box, into out[]. */
 static void motion_to_box(const chunk_pos *pos, uint32_t m, const gentrack_box *ref, float d_om, float *out)
@@ -279,6 +283,7 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
         f[s] = sh * fh[s] + sp * fp[s] + si * so[s];
 }
 
+#if GENTRACK_TESTING
 float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
 {
     track_consts k;
@@ -287,6 +292,7 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
     fitness_chunk(c, t, s, 1, &k, &f);
     return f;
 }
+#endif
 
 static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
 {

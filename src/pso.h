@@ -32,22 +32,28 @@ float gentrack_pso_constriction(float c1, float c2);
  */
 void gentrack_find_neighbours(const gentrack_config *cfg, gentrack_tracks *tr);
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* eq.3 motion fitness f_m: 1 - min(|a - b| / d_om, 1) over (u, v, w, h),
  * d_om = motion_norm * diag; 0 when diag <= 0 or not finite. */
 float gentrack_fitness_motion(const float a[4], const float b[4], float d_om);
+#endif
 
 /* Cosine similarity of two non-negative descriptors, in [0, 1]; 0 when either
  * is all zeros. */
 float gentrack_cosine(const float *a, const float *b, uint32_t n);
 
+#if GENTRACK_TESTING /* only the tests call it */
 /*
  * eq.4 social fitness of a particle at position x (velocity vx = x - X_{t-1}
  * of its track) against the track's neighbours: 1 without neighbours.
  */
 float gentrack_fitness_social(const gentrack_pso_ctx *c, uint32_t t, const float x[4]);
+#endif
 
+#if GENTRACK_TESTING /* only the tests call it */
 /* eq.2 fitness of particle s of track t at its current position. */
 float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s);
+#endif
 
 /* Starts track t's swarm from its sampled positions (PSO velocities 0,
  * personal bests and prior positions at the positions) and evaluates it:
