@@ -75,6 +75,7 @@ gentrack_lib = build_target('gentrack', gentrack_sources,
   c_args : gentrack_c_args,
   dependencies : m_dep,
   gnu_symbol_visibility : 'hidden',
+  pic : host_machine.system() != 'none',
   version : meson.project_version(),
   install : true)
 
