@@ -25,7 +25,7 @@ if get_option('tests').allowed() or get_option('tools').allowed()
   add_languages('cpp', required : false, native : false)
 endif
 
-if get_option('examples').allowed() and not is_cross
+if get_option('examples').allowed()
   subdir('examples')
 endif
 if get_option('tools').allowed() and not is_cross
