@@ -9,8 +9,11 @@
 #   4. a consumer project that pulls gentrack in as a Meson subproject;
 #      two trackers in two threads under ThreadSanitizer; a 32-bit (i386)
 #      build with its unit, header and symbol tests;
-#   5. the library alone for Cortex-M7 (arm-none-eabi, newlib): built, its
-#      heap/stdio symbol check, and its code and data size.
+#   5. the library for Cortex-M7 (arm-none-eabi, newlib): built, its
+#      heap/stdio symbol check, its code and data size; then the Cortex-M7
+#      example (examples/cortex-m7) under QEMU's mps2-an500, whose per-frame
+#      checksums must equal the host build's, with its stack per public call
+#      and instructions per step.
 # Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
 # on the first failure; the last line counts the tests.
 set -eu
@@ -133,8 +136,9 @@ fi
 
 step "Cortex-M7 library (arm-none-eabi)"
 if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
+    # what firmware ships (README): -Os, no asserts, no guard bytes
     setup "$root/arm" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
-        -Dtools=disabled -Dexamples=disabled -Dbuildtype=minsize
+        -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true
     ninja -C "$root/arm"
     if sh tests/check_symbols.sh --no-double arm-none-eabi-nm "$root/arm/src/libgentrack.a"; then
         passed=$((passed + 1))
@@ -143,8 +147,109 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     fi
     echo "code and data size of the Cortex-M7 library (bytes):"
     arm-none-eabi-size -t "$root/arm/src/libgentrack.a" | tail -n 1
-    echo "largest stack frames (bytes):"
-    cat "$root"/arm/src/*.p/*.su 2>/dev/null | sort -t"$(printf '\t')" -k2 -n -r | head -n 5 || true
+    echo "largest stack frames (bytes, -fstack-usage):"
+    cat "$root"/arm/src/libgentrack.a.p/*.su 2>/dev/null | sort -t"$(printf '\t')" -k2 -n -r | head -n 5 || true
+
+    # The Cortex-M7 example: the same scene and checksums under QEMU and on
+    # the host (release build). A checksum that differs fails hard; the sizes,
+    # stacks and instruction counts are reported for CI.
+    # Budgets, report-only for now (GENTRACK_ENFORCE_BUDGETS=1 makes them
+    # fail; GENTRACK_STACK_BUDGET / GENTRACK_CODE_BUDGET change them):
+    # STACK_BUDGET is the target for the stack of every public call;
+    # gentrack_step is over it (about 1.1 KiB: the particle kernels' frames,
+    # pso_move_k and sample_particles_k, under gentrack_step_frame). CODE_BUDGET
+    # is the target for the library code linked into the example (and the
+    # whole libgentrack.a), both over it for now.
+    STACK_BUDGET=${GENTRACK_STACK_BUDGET:-1024}
+    CODE_BUDGET=${GENTRACK_CODE_BUDGET:-28672}
+    enforce=${GENTRACK_ENFORCE_BUDGETS:-0}
+    m7=$root/arm/examples/cortex-m7
+    if command -v qemu-system-arm >/dev/null 2>&1; then
+        # QEMU 7.2 writes semihosting output to stderr
+        rc=0
+        timeout 300 qemu-system-arm -M mps2-an500 -nographic -semihosting -icount shift=0 \
+            -kernel "$m7/gentrack-m7.elf" </dev/null >"$m7/qemu-stdout.txt" 2>"$m7/target.txt" || rc=$?
+        if [ "$rc" -ne 0 ]; then
+            echo "FAIL: the Cortex-M7 example under QEMU exited with status $rc (124: timed out):"
+            tail -n 5 "$m7/target.txt" "$m7/qemu-stdout.txt"
+            failed=$((failed + 1)); summary; exit 1
+        fi
+        rc=0
+        "$root/release/examples/gentrack-example-m7-host" >"$m7/host.txt" || rc=$?
+        if [ "$rc" -ne 0 ]; then
+            echo "FAIL: the host variant of the Cortex-M7 example exited with status $rc:"
+            tail -n 5 "$m7/host.txt"
+            failed=$((failed + 1)); summary; exit 1
+        fi
+        grep -E '^(frame|total) ' "$m7/target.txt" >"$m7/target.crc" || true
+        grep -E '^(frame|total) ' "$m7/host.txt" >"$m7/host.crc" || true
+        if [ "$(grep -c '^frame ' "$m7/target.crc")" -eq 300 ] && cmp -s "$m7/target.crc" "$m7/host.crc"; then
+            echo "OK: the 300 frame checksums and the total are the same on the Cortex-M7 and on the host"
+            passed=$((passed + 1))
+        else
+            echo "FAIL: the Cortex-M7 example's checksums are not the host's:"
+            awk 'NR == FNR { t[FNR] = $0; n = FNR; next }
+                 t[FNR] != $0 { printf "  first difference, line %d\n  target: %s\n  host:   %s\n", FNR, t[FNR], $0; d = 1; exit }
+                 END { if (!d) printf "  target %d lines, host %d (300 frames and a total expected)\n", n, FNR }' \
+                "$m7/target.crc" "$m7/host.crc"
+            failed=$((failed + 1)); summary; exit 1
+        fi
+        over=0
+        # library code linked into the example: the input sections from
+        # libgentrack.a in the linker map (text and rodata are code, in flash)
+        awk 'function hex(s,  i, v) { v = 0; s = tolower(s); sub(/^0x/, "", s)
+                 for (i = 1; i <= length(s); i++) v = v * 16 + index("0123456789abcdef", substr(s, i, 1)) - 1
+                 return v }
+             function add(sec, size, file,  kind, who) {
+                 if (sec ~ /^\.(text|rodata|ARM\.ex)/) kind = "code"; else if (sec ~ /^\.data/) kind = "data"
+                 else if (sec ~ /^(\.bss|COMMON)/) kind = "bss"; else return
+                 who = file ~ /libgentrack\.a\(/ ? "lib" : (file ~ /\/lib[a-z_]*\.a\(/ ? "libc" : "app")
+                 sum[who "," kind] += hex(size) }
+             /^Linker script and memory map/ { on = 1; next }
+             !on { next }
+             /^ [.A-Za-z_][^ ]*$/ { sec = $1; next }
+             /^ [.A-Za-z_][^ ]* +0x[0-9a-f]+ +0x[0-9a-f]+ +[^ ]/ { add($1, $3, $4); sec = ""; next }
+             sec != "" && /^ +0x[0-9a-f]+ +0x[0-9a-f]+ +[^ ]/ { add(sec, $2, $3) }
+             { sec = "" }
+             END { printf "%d %d %d %d %d\n", sum["lib,code"], sum["lib,data"] + sum["lib,bss"], sum["libc,code"],
+                   sum["app,code"], sum["app,data"] + sum["app,bss"] }' "$m7/gentrack-m7.map" >"$m7/linked.txt"
+        read -r lib_code lib_ram libc_code app_code app_ram <"$m7/linked.txt"
+        whole=$(arm-none-eabi-size -t "$root/arm/src/libgentrack.a" | tail -n 1 | awk '{print $1}')
+        echo "Cortex-M7 code size (bytes): libgentrack.a $whole in all; linked into the example:" \
+            "the library $lib_code code + $lib_ram data, libc/libm $libc_code, the example $app_code code" \
+            "+ $app_ram data and bss (its arena; the stack is 16 KiB more)"
+        for c in "whole libgentrack.a:$whole" "library code linked:$lib_code"; do
+            if [ "${c##*:}" -gt "$CODE_BUDGET" ]; then
+                echo "  ${c%:*} ${c##*:}: over budget (CODE_BUDGET=$CODE_BUDGET)"; over=1
+            else
+                echo "  ${c%:*} ${c##*:}: within CODE_BUDGET=$CODE_BUDGET"
+            fi
+        done
+        echo "Cortex-M7 stack per public call (bytes, painted and measured on the target):"
+        grep '^stack ' "$m7/target.txt" >"$m7/stack.txt" || true
+        while read -r _ fn bytes; do
+            if [ "$bytes" -gt "$STACK_BUDGET" ]; then
+                echo "  stack $fn $bytes: over budget (STACK_BUDGET=$STACK_BUDGET)"; over=1
+            else
+                echo "  stack $fn $bytes"
+            fi
+        done <"$m7/stack.txt"
+        echo "Cortex-M7 instructions per gentrack_step (300 frames):"
+        grep -E '^(clock|calibration|insns_per_step|arena) ' "$m7/target.txt" | sed 's/^/  /'
+        if ! grep -q '^calibration .* ok$' "$m7/target.txt"; then
+            echo "  warning: the instruction counts are not to be trusted (see the calibration line)"
+        fi
+        if [ "$over" -eq 1 ]; then
+            if [ "$enforce" = 1 ]; then
+                echo "FAIL: over a Cortex-M7 budget (GENTRACK_ENFORCE_BUDGETS=1)"
+                failed=$((failed + 1)); summary; exit 1
+            fi
+            echo "over a Cortex-M7 budget: reported only for now (GENTRACK_ENFORCE_BUDGETS=1 fails on it)"
+        fi
+    else
+        echo "qemu-system-arm not installed: skipped the Cortex-M7 example (run .ci/install-deps.sh)"
+        skipped=$((skipped + 1))
+    fi
 else
     echo "arm-none-eabi-gcc not installed: skipping (run .ci/install-deps.sh)"
     skipped=$((skipped + 1))
