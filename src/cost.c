@@ -53,10 +53,10 @@ typedef struct det_consts {
 } det_consts;
 
 /* What the particle terms need of m particles besides their centres, the
- * same for every detection: half sizes, area, diagonal. */
+ * same for every detection: half sizes, area, diagonal. Four chunks of the
+ * particles' arena scratch (gentrack_particles.chunk), not stack. */
 typedef struct chunk_sizes {
-    float hw[GENTRACK_PARTICLE_CHUNK], hh[GENTRACK_PARTICLE_CHUNK];
-    float area[GENTRACK_PARTICLE_CHUNK], diag[GENTRACK_PARTICLE_CHUNK];
+    float *restrict hw, *restrict hh, *restrict area, *restrict diag;
 } chunk_sizes;
 
 static void sizes_of(const float *restrict pw, const float *restrict ph, uint32_t m, chunk_sizes *restrict z)
@@ -131,6 +131,10 @@ GENTRACK_PARTICLE_KERNEL static void pair_costs_k(const gentrack_config *cfg, co
     chunk_sizes z;
     uint32_t s, i;
 
+    z.hw = p->chunk;
+    z.hh = p->chunk + GENTRACK_PARTICLE_CHUNK;
+    z.area = p->chunk + 2u * GENTRACK_PARTICLE_CHUNK;
+    z.diag = p->chunk + 3u * GENTRACK_PARTICLE_CHUNK;
     for (i = 0; i < n; i++)
         out[i] = 0.0f;
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {

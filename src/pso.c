@@ -174,7 +174,7 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
     const int vzero = !(kc->vs_max > 0.0f);
     const float iv = vzero ? 0.0f : 1.0f / kc->vs_max, q_min = vzero ? 1.0f : 0.0f;
     const float *xu = pos->x[0], *xv = pos->x[1];
-    float sp[GENTRACK_PARTICLE_CHUNK], sv[GENTRACK_PARTICLE_CHUNK];
+    float *sp = out, sv[GENTRACK_PARTICLE_CHUNK]; /* the position sums in out: less stack */
     uint32_t k, s;
 
     if (n == 0) {
@@ -260,7 +260,7 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
     const chunk_pos pos = {{p->x[0] + i0, p->x[1] + i0, p->x[2] + i0, p->x[3] + i0}};
     const chunk_pos prev = {{p->prev_x[0] + w0, p->prev_x[1] + w0, p->prev_x[2] + w0, p->prev_x[3] + w0}};
     const float lm = c->fitness_motion_weight, sh = cfg->fitness_history_weight, sp = cfg->fitness_personal_weight, si = cfg->fitness_social_weight;
-    float fh[GENTRACK_PARTICLE_CHUNK], fp[GENTRACK_PARTICLE_CHUNK], so[GENTRACK_PARTICLE_CHUNK];
+    float fh[GENTRACK_PARTICLE_CHUNK], fp[GENTRACK_PARTICLE_CHUNK];
     uint32_t s;
 
     /* eq.3 for the history term (against the track's prediction) and the
@@ -278,9 +278,9 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
     }
     if (c->fitness_appearance_weight > 0.0f)
         appearance_chunk(c, t, i0, m, fh, fp);
-    social_chunk(c, t, &pos, m, kc, so);
+    social_chunk(c, t, &pos, m, kc, f); /* f_PSO^i first, in f: less stack */
     for (s = 0; s < m; s++)
-        f[s] = sh * fh[s] + sp * fp[s] + si * so[s];
+        f[s] = sh * fh[s] + sp * fp[s] + si * f[s];
 }
 
 #if GENTRACK_TESTING
@@ -397,7 +397,7 @@ GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentr
     const uint32_t S = p->per_target;
     const gentrack_box *g = &c->tr->gbest[t];
     const float gb[4] = {g->u, g->v, g->w, g->h};
-    float lim[4], r[8u * GENTRACK_PARTICLE_CHUNK];
+    float lim[4], *r = p->chunk;
     gentrack_motion_bounds mb;
     uint32_t s;
     int k;

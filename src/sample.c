@@ -71,7 +71,7 @@ GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *c
     const uint32_t S = p->per_target;
     const float base[4] = {x->u, x->v, x->w, x->h};
     const float v[4] = {v_frame[0] * steps, v_frame[1] * steps, v_frame[2] * steps, v_frame[3] * steps};
-    float r[8u * GENTRACK_PARTICLE_CHUNK];
+    float *r = p->chunk;
     gentrack_motion_bounds mb;
     uint32_t s;
     int k;

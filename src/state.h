@@ -91,6 +91,10 @@ typedef struct gentrack_particles {
     float *vx[4];               /* PSO velocity (swarm) */
     float *bx[4];               /* personal best (swarm) */
     float *bfit;                /* personal best fitness (swarm) */
+    float *chunk;               /* 8 x GENTRACK_PARTICLE_CHUNK floats of one chunk's temporaries, in the
+                                   arena rather than on the stack: the random draws of sampling and of
+                                   the PSO move, the particle sizes of the pair costs (one stage at a
+                                   time uses it) */
     float *prev_x[4];           /* position before the last PSO move, f^p (swarm) */
     float *desc;                /* current descriptors, S * A per track */
     float *prev_desc;           /* descriptors at prev_x */

@@ -20,6 +20,7 @@ typedef char bound_box[sizeof(gentrack_box) == 16 && sizeof(gentrack_pair) == 8 
                             ? 1
                             : -1];
 typedef char bound_neighbours[GENTRACK_MAX_NEIGHBOURS == 8u ? 1 : -1];
+typedef char bound_chunk[GENTRACK_PARTICLE_CHUNK == 16u ? 1 : -1];
 typedef char bound_det_clusters[GENTRACK_MAX_DET_CLUSTERS == 8u ? 1 : -1];
 typedef char bound_groups[GENTRACK_CLUSTER_GROUPS(1u) == 256u && GENTRACK_CLUSTER_GROUPS(200u) == 400u ? 1 : -1];
 
@@ -155,6 +156,7 @@ static void layout_particles(layout_ctx *c, const gentrack_config *cfg)
         take_f32(c, AT(particles.prev_x) + k * sizeof(float *), 1, SW);
     }
     take_f32(c, AT(particles.bfit), 1, SW);
+    take_f32(c, AT(particles.chunk), 1, 8u * GENTRACK_PARTICLE_CHUNK);
     take_f32(c, AT(particles.desc), A, TS * A);
     take_f32(c, AT(particles.prev_desc), A, TS * A);
     take_rect(c, AT(boxes), A, TS > D ? TS : D);

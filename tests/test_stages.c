@@ -162,6 +162,7 @@ static int fx_setup(void **state)
         f->p.prev_x[k] = zalloc((size_t)FX_T * FX_S, sizeof(float));
     }
     f->p.bfit = zalloc((size_t)FX_T * FX_S, sizeof(float));
+    f->p.chunk = zalloc(8u * GENTRACK_PARTICLE_CHUNK, sizeof(float));
     f->p.desc = NULL;
     f->p.prev_desc = NULL;
 
@@ -219,6 +220,7 @@ static int fx_teardown(void **state)
         free(f->p.prev_x[k]);
     }
     free(f->p.bfit);
+    free(f->p.chunk);
     free(f->d.box);
     free(f->d.conf);
     free(f->d.cls);

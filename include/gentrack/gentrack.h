@@ -396,7 +396,7 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
      + 5u * GENTRACK_SZ_OBJ_(T) + GENTRACK_SZ_OBJ_(16u * (size_t)(T) * (H)) + GENTRACK_SZ_OBJ_(16u * (size_t)(T)) \
      + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (A)) : 0u)                                                 \
      + 4u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S))                                                         \
-     + 13u * GENTRACK_SZ_OBJ_(4u * (size_t)(S) * ((A) ? (size_t)(T) : 1u))                                   \
+     + 13u * GENTRACK_SZ_OBJ_(4u * (size_t)(S) * ((A) ? (size_t)(T) : 1u)) + GENTRACK_SZ_OBJ_(512u)           \
      + ((A) ? 2u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S) * (A))                                            \
               + GENTRACK_SZ_OBJ_(16u * GENTRACK_SZ_MAX_((size_t)(T) * (S), D)) : 0u)                         \
      + GENTRACK_SZ_OBJ_(16u * (size_t)(D)) + 6u * GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + GENTRACK_SZ_OBJ_(D)    \
