@@ -150,14 +150,39 @@ static void transplant(gentrack_tracker *dst, const image_state *st, const uint8
     dst->groups.n_prev = st->n_groups;
 }
 
+/* One member of the image's (possibly unaligned) scalar state, read where
+ * it lies instead of copying the whole state to the stack. */
+#define IMAGE_STATE_READ(dst, state, member) \
+    memcpy(&(dst), (state) + offsetof(image_state, member), sizeof(((image_state *)0)->member))
+
+/* transplant() from the image bytes: the scalar state lands in the tracker
+ * member by member (restore keeps its stack small). */
+static void transplant_image(gentrack_tracker *dst, const uint8_t *state, const uint8_t *payload, size_t n)
+{
+    uint32_t has_clock;
+    memcpy((uint8_t *)dst + payload_offset(), payload, n);
+    IMAGE_STATE_READ(dst->rng, state, rng);
+    IMAGE_STATE_READ(dst->next_id, state, next_id);
+    IMAGE_STATE_READ(dst->frames, state, frames);
+    IMAGE_STATE_READ(dst->last_frame, state, last_frame);
+    IMAGE_STATE_READ(dst->last_clock_ms, state, last_clock_ms);
+    IMAGE_STATE_READ(has_clock, state, has_clock);
+    dst->has_clock = has_clock ? 1u : 0u;
+    IMAGE_STATE_READ(dst->steps, state, steps);
+    IMAGE_STATE_READ(dst->tracks.n, state, n_tracks);
+    IMAGE_STATE_READ(dst->groups.next_id, state, next_group_id);
+    IMAGE_STATE_READ(dst->groups.n_prev, state, n_groups);
+}
+
 gentrack_status gentrack_restore(gentrack_tracker **out, const void *image, size_t size, void *mem, size_t mem_size)
 {
-    const uint8_t *in = image;
+    const uint8_t *in = image, *state;
     image_head head;
-    image_state st;
     gentrack_config cfg;
     gentrack_tracker *trk;
     gentrack_status s;
+    uint32_t n_tracks, n_groups;
+    float steps;
 
     if (out)
         *out = NULL;
@@ -169,15 +194,18 @@ gentrack_status gentrack_restore(gentrack_tracker **out, const void *image, size
     if (!head_ok(&head, size) || fnv1a(FNV_BASIS, in + sizeof(head), size - sizeof(head)) != head.checksum)
         return GENTRACK_ERR_BAD_IMAGE;
     memcpy(&cfg, in + sizeof(head), sizeof(cfg));
-    memcpy(&st, in + sizeof(head) + sizeof(cfg), sizeof(st));
+    state = in + sizeof(head) + sizeof(cfg);
+    IMAGE_STATE_READ(n_tracks, state, n_tracks);
+    IMAGE_STATE_READ(n_groups, state, n_groups);
+    IMAGE_STATE_READ(steps, state, steps);
     if (gentrack_config_validate(&cfg) != GENTRACK_OK || gentrack_mem_size(&cfg) != head.arena_size ||
-        st.n_tracks > cfg.max_targets || !(st.steps > 0.0f) || st.n_groups > cfg.max_targets ||
-        (cfg.assoc_mode == GENTRACK_ASSOC_GLOBAL && st.n_groups != 0))
+        n_tracks > cfg.max_targets || !(steps > 0.0f) || n_groups > cfg.max_targets ||
+        (cfg.assoc_mode == GENTRACK_ASSOC_GLOBAL && n_groups != 0))
         return GENTRACK_ERR_BAD_IMAGE;
     s = gentrack_init(&trk, &cfg, mem, mem_size);
     if (s != GENTRACK_OK)
         return s;
-    transplant(trk, &st, in + sizeof(head) + sizeof(cfg) + sizeof(st), (size_t)head.payload_size);
+    transplant_image(trk, state, state + sizeof(image_state), (size_t)head.payload_size);
     if (gentrack_check(trk) != GENTRACK_OK) {
         trk->magic = 0; /* not a tracker: every call refuses it */
         return GENTRACK_ERR_BAD_IMAGE;
