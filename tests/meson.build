@@ -1,3 +1,8 @@
+# The libFuzzer harnesses (-Dfuzz=enabled, clang; they need no cmocka).
+if get_option('fuzz').allowed()
+  subdir('fuzz')
+endif
+
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 if not cmocka_dep.found()
   subdir_done()
