@@ -134,6 +134,50 @@ else
     run_suite "$root/i386"
 fi
 
+step "libFuzzer harnesses (bounded)"
+# tests/fuzz (docs/security.md, "Fuzzing"): fuzz_tracker (the library's API
+# with edge-value configurations, detections and calls; invariants and
+# determinism asserted) and fuzz_parsers (det.txt, seqinfo.ini, config
+# files), built with clang, libFuzzer, ASan and UBSan, each run for
+# ${GENTRACK_FUZZ_SECONDS:-20} s on a fresh copy of its seed corpus (the tree
+# stays clean). A crash, a sanitizer report, a broken invariant, a leak or a
+# hang fails the job; the input that did it is left in $root/fuzz/.
+printf 'int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n) { (void)d; (void)n; return 0; }\n' \
+    >"$root/fuzz-probe.c"
+if ! command -v clang >/dev/null 2>&1 || ! command -v clang++ >/dev/null 2>&1; then
+    echo "clang not installed: skipping (run .ci/install-deps.sh)"
+    skipped=$((skipped + 1))
+elif ! clang -fsanitize=fuzzer "$root/fuzz-probe.c" -o "$root/fuzz-probe" 2>/dev/null; then
+    echo "clang -fsanitize=fuzzer does not link (libclang-rt-14-dev not installed): skipping (run .ci/install-deps.sh)"
+    skipped=$((skipped + 1))
+else
+    (CC=clang CXX=clang++ && export CC CXX &&
+        setup "$root/fuzz" -Dbuildtype=debug -Dfuzz=enabled -Dtools=disabled -Dexamples=disabled)
+    ninja -C "$root/fuzz" tests/fuzz/fuzz_tracker tests/fuzz/fuzz_parsers
+    for h in tracker parsers; do
+        work=$(mktemp -d "${TMPDIR:-/tmp}/gentrack-fuzz-$h.XXXXXX")
+        cp tests/fuzz/corpus/$h/* "$work/"
+        dict=""
+        [ -f "tests/fuzz/$h.dict" ] && dict="-dict=tests/fuzz/$h.dict"
+        log="$root/fuzz/fuzz_$h.log"
+        if "$root/fuzz/tests/fuzz/fuzz_$h" -max_total_time="${GENTRACK_FUZZ_SECONDS:-20}" -max_len=4096 \
+            -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$root/fuzz/$h-" \
+            $dict "$work" >"$log" 2>&1; then
+            passed=$((passed + 1))
+            echo "fuzz_$h: $(sed -n 's/^stat::number_of_executed_units: *//p' "$log") runs," \
+                "$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log") per second, no failure"
+            rm -rf "$work"
+        else
+            failed=$((failed + 1))
+            tail -n 40 "$log"
+            echo "FAIL: fuzz_$h (log $log; the input is $root/fuzz/$h-*; reproduce:" \
+                "$root/fuzz/tests/fuzz/fuzz_$h <that file>)"
+            rm -rf "$work"
+            summary; exit 1
+        fi
+    done
+fi
+
 step "Cortex-M7 library (arm-none-eabi)"
 if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     # what firmware ships (README): -Os, no asserts, no guard bytes
