@@ -12,8 +12,10 @@
 #   5. the library for Cortex-M7 (arm-none-eabi, newlib): built, its
 #      heap/stdio symbol check, its code and data size; then the Cortex-M7
 #      example (examples/cortex-m7) under QEMU's mps2-an500, whose per-frame
-#      checksums must equal the host build's, with its stack per public call
-#      and instructions per step.
+#      checksums must equal the host build's; stack per public call (measured
+#      on the target and from the static call graph) within 1 KiB, code within
+#      its regression ceiling (the 28 KiB target reported), instructions per
+#      step reported.
 # Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
 # on the first failure; the last line counts the tests.
 set -eu
@@ -193,19 +195,30 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     arm-none-eabi-size -t "$root/arm/src/libgentrack.a" | tail -n 1
     echo "largest stack frames (bytes, -fstack-usage):"
     cat "$root"/arm/src/libgentrack.a.p/*.su 2>/dev/null | sort -t"$(printf '\t')" -k2 -n -r | head -n 5 || true
+    # every public call's deepest path in GCC's call graph (-fcallgraph-info=su
+    # in the cross file) against the stack budget: a hard failure
+    echo "worst stack per public call (bytes, static call graph):"
+    if python3 tests/stackusage/worst_stack.py include/gentrack/gentrack.h "${GENTRACK_STACK_BUDGET:-1024}" \
+        "$root/arm/src/libgentrack.a.p" | sed 's/^/  /'; then
+        passed=$((passed + 1))
+    else
+        echo "FAIL: a public call needs more stack than the budget on the Cortex-M7"
+        failed=$((failed + 1)); summary; exit 1
+    fi
 
     # The Cortex-M7 example: the same scene and checksums under QEMU and on
     # the host (release build). A checksum that differs fails hard; the sizes,
     # stacks and instruction counts are reported for CI.
-    # Budgets, report-only for now (GENTRACK_ENFORCE_BUDGETS=1 makes them
-    # fail; GENTRACK_STACK_BUDGET / GENTRACK_CODE_BUDGET change them):
-    # STACK_BUDGET is the target for the stack of every public call;
-    # gentrack_step is over it (about 1.1 KiB: the particle kernels' frames,
-    # pso_move_k and sample_particles_k, under gentrack_step_frame). CODE_BUDGET
-    # is the target for the library code linked into the example (and the
-    # whole libgentrack.a), both over it for now.
+    # Budgets (GENTRACK_STACK_BUDGET / GENTRACK_CODE_BUDGET /
+    # GENTRACK_CODE_CEILING change them): STACK_BUDGET, the stack of every
+    # public call measured on the target, fails the run. CODE_BUDGET (28 KiB)
+    # is issue 11's target for the code, set when the library was 0.1; the 0.2
+    # API is over it, so it is reported, and CODE_CEILING, a regression
+    # ceiling about 5% above today's size, fails the run
+    # (GENTRACK_ENFORCE_BUDGETS=1 makes CODE_BUDGET fail too).
     STACK_BUDGET=${GENTRACK_STACK_BUDGET:-1024}
     CODE_BUDGET=${GENTRACK_CODE_BUDGET:-28672}
+    CODE_CEILING=${GENTRACK_CODE_CEILING:-40960}
     enforce=${GENTRACK_ENFORCE_BUDGETS:-0}
     m7=$root/arm/examples/cortex-m7
     if command -v qemu-system-arm >/dev/null 2>&1; then
@@ -263,21 +276,31 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
             "the library $lib_code code + $lib_ram data, libc/libm $libc_code, the example $app_code code" \
             "+ $app_ram data and bss (its arena; the stack is 16 KiB more)"
         for c in "whole libgentrack.a:$whole" "library code linked:$lib_code"; do
-            if [ "${c##*:}" -gt "$CODE_BUDGET" ]; then
-                echo "  ${c%:*} ${c##*:}: over budget (CODE_BUDGET=$CODE_BUDGET)"; over=1
+            if [ "${c##*:}" -gt "$CODE_CEILING" ]; then
+                echo "FAIL: ${c%:*} ${c##*:} bytes: above CODE_CEILING=$CODE_CEILING (code grew)"
+                failed=$((failed + 1)); summary; exit 1
+            elif [ "${c##*:}" -gt "$CODE_BUDGET" ]; then
+                echo "  ${c%:*} ${c##*:}: over budget (CODE_BUDGET=$CODE_BUDGET), within CODE_CEILING=$CODE_CEILING"
+                over=1
             else
                 echo "  ${c%:*} ${c##*:}: within CODE_BUDGET=$CODE_BUDGET"
             fi
         done
         echo "Cortex-M7 stack per public call (bytes, painted and measured on the target):"
         grep '^stack ' "$m7/target.txt" >"$m7/stack.txt" || true
+        stack_over=0
         while read -r _ fn bytes; do
             if [ "$bytes" -gt "$STACK_BUDGET" ]; then
-                echo "  stack $fn $bytes: over budget (STACK_BUDGET=$STACK_BUDGET)"; over=1
+                echo "  stack $fn $bytes: over budget (STACK_BUDGET=$STACK_BUDGET)"; stack_over=1
             else
-                echo "  stack $fn $bytes"
+                echo "  stack $fn $bytes (budget $STACK_BUDGET)"
             fi
         done <"$m7/stack.txt"
+        if [ "$stack_over" -eq 1 ] || [ ! -s "$m7/stack.txt" ]; then
+            echo "FAIL: a public call's measured stack is over STACK_BUDGET (or none was measured)"
+            failed=$((failed + 1)); summary; exit 1
+        fi
+        passed=$((passed + 1))
         echo "Cortex-M7 instructions per gentrack_step (300 frames):"
         grep -E '^(clock|calibration|insns_per_step|arena) ' "$m7/target.txt" | sed 's/^/  /'
         if ! grep -q '^calibration .* ok$' "$m7/target.txt"; then
