@@ -268,11 +268,10 @@ def crash_inputs():
     return c
 
 
-def write_dir(path, files, keep=()):
+def write_dir(path, files):
+    """Writes (over) the named files; other files in path, such as inputs merged in
+    from a long fuzzing run, stay."""
     os.makedirs(path, exist_ok=True)
-    for old in os.listdir(path):
-        if old not in keep:
-            os.remove(os.path.join(path, old))
     for name, data in sorted(files.items()):
         with open(os.path.join(path, name), "wb") as f:
             f.write(data)
@@ -281,7 +280,7 @@ def write_dir(path, files, keep=()):
 def main():
     write_dir(os.path.join(HERE, "corpus", "tracker"), tracker_corpus())
     write_dir(os.path.join(HERE, "corpus", "parsers"), parsers_corpus())
-    write_dir(os.path.join(HERE, "crashes"), crash_inputs(), keep=("README.md",))
+    write_dir(os.path.join(HERE, "crashes"), crash_inputs())
     with open(os.path.join(HERE, "parsers.dict"), "w", encoding="utf-8") as f:
         f.write(parsers_dict())
 
