@@ -1,5 +1,6 @@
 #include "groups.h"
 
+#include <float.h>
 #include <math.h>
 
 /* Heapsort of n 64-bit keys ascending (in place, no recursion). */
@@ -109,8 +110,10 @@ static void summarise(const gentrack_tracks *tr, gentrack_clusters *cl, gentrack
         if (g->count[c] == 0) {
             o->x = o->y = o->w = o->h = 0.0f;
         } else {
-            o->w -= o->x;
-            o->h -= o->y;
+            /* tracks at -3e38 and +3e38 (finite, accepted) span more than
+             * FLT_MAX: the extent saturates, every result box stays finite */
+            o->w = o->w - o->x <= FLT_MAX ? o->w - o->x : FLT_MAX;
+            o->h = o->h - o->y <= FLT_MAX ? o->h - o->y : FLT_MAX;
         }
     }
 }

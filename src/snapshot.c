@@ -126,7 +126,9 @@ gentrack_status gentrack_save(const gentrack_tracker *trk, void *buf, size_t cap
 /* The image's head describes this platform's images and its sizes add up. */
 static int head_ok(const image_head *h, size_t size)
 {
+    /* every head field is checked: the checksum covers what follows the head */
     return h->magic == IMAGE_MAGIC && h->format == IMAGE_FORMAT && h->endian == IMAGE_ENDIAN &&
+           h->lib_version == GENTRACK_VERSION_NUMBER &&
            h->header_size == sizeof(gentrack_tracker) && h->guard_bytes == GENTRACK_GUARD_BYTES &&
            h->config_size == sizeof(gentrack_config) && h->state_size == sizeof(image_state) &&
            h->arena_size >= payload_offset() && h->payload_size == h->arena_size - payload_offset() &&

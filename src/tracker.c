@@ -3,6 +3,7 @@
  * lives in its own module. */
 #include "tracker.h"
 
+#include <float.h>
 #include <string.h>
 
 #include "assign.h"
@@ -747,8 +748,11 @@ static float elapsed_frames(const gentrack_tracker *trk, const gentrack_frame *f
     case GENTRACK_TIME_CLOCK_MS:
         d = f->clock_ms - trk->last_clock_ms;
         return trk->has_clock && d > 0 && d < FORWARD_LIMIT ? (float)d * 0.001f * rate : 0.0f;
-    default: /* GENTRACK_TIME_DT, checked by the caller */
-        return f->dt_s > 0.0f && f->dt_s <= 1.0e9f ? f->dt_s * rate : 0.0f;
+    default: /* GENTRACK_TIME_DT: any positive finite dt_s is a step (clamped by the caller), even one
+              * whose product with the rate underflows or overflows */
+        if (!(f->dt_s > 0.0f && f->dt_s <= FLT_MAX))
+            return 0.0f;
+        return f->dt_s * rate > 0.0f ? f->dt_s * rate : STEPS_MIN;
     }
 }
 
@@ -825,7 +829,9 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     predict(trk);
     gentrack_find_neighbours(cfg, &trk->tracks);
     gentrack_lap(&sw, GENTRACK_STAGE_PREDICT);
-    if (trk->tracks.n > 0 && !refine_particles(trk, pso_app, &ctr, &sw) && pso_app && !descriptors) {
+    if (trk->tracks.n == 0) {
+        gentrack_lap(&sw, GENTRACK_STAGE_SAMPLE); /* nothing to sample: every stage still gets its lap */
+    } else if (!refine_particles(trk, pso_app, &ctr, &sw) && pso_app && !descriptors) {
         /* the particle callback failed: the rest of the frame is motion-only */
         forget_described(&trk->dets);
         det_app = 0;

@@ -1,6 +1,7 @@
 /* Groups across frames: ids that stay while the same people walk together,
  * and the events when groups form, merge, split, lose or gain a member and
  * dissolve. Scripted scenes of people walking, stepped through the tracker. */
+#include <float.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -201,11 +202,48 @@ static void test_no_groups(void **state)
     t_free(r.mem);
 }
 
+/* Tracks at x = -3e38 and +3e38 (finite boxes the library accepts) in one
+ * cluster (region mode, one tile): the cluster's extent exceeds FLT_MAX and
+ * saturates there; every cluster box in the result stays finite (0.2
+ * returned a width of +inf; found by fuzzing). */
+static void test_cluster_box_finite(void **state)
+{
+    const uint32_t modes[3] = {GENTRACK_ASSOC_REGION, GENTRACK_ASSOC_AUTO, GENTRACK_ASSOC_CLUSTERED};
+    const gentrack_detection d[3] = {{-3e38f, 100.0f, 40.0f, 100.0f, 0.9f, 0},
+                                     {3e38f, 100.0f, 40.0f, 100.0f, 0.9f, 0},
+                                     {300.0f, 200.0f, 40.0f, 100.0f, 0.9f, 0}};
+    gentrack_result res;
+    uint32_t m, f, c, seen = 0;
+    (void)state;
+    for (m = 0; m < 3; m++) {
+        gentrack_config c2;
+        run r;
+        run_open(&r, modes[m]);
+        c2 = *gentrack_get_config(r.trk);
+        c2.region_cols = 1;
+        c2.region_rows = 1;
+        assert_int_equal(gentrack_set_config(r.trk, &c2), GENTRACK_OK);
+        for (f = 1; f <= 4; f++) {
+            assert_int_equal(gentrack_step(r.trk, d, 3, f, &res), GENTRACK_OK);
+            for (c = 0; c < res.n_clusters; c++) {
+                const gentrack_cluster *k = &res.clusters[c];
+                assert_true(isfinite(k->x) && isfinite(k->y) && isfinite(k->w) && isfinite(k->h));
+                assert_true(k->w >= 0.0f && k->h >= 0.0f);
+                if (k->w == FLT_MAX)
+                    seen++;
+            }
+        }
+        t_free(r.mem);
+    }
+    assert_true(seen > 0); /* the saturated case did happen */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_teardown(test_group_story, teardown),
         cmocka_unit_test_teardown(test_no_groups, teardown),
+        cmocka_unit_test(test_cluster_box_finite),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

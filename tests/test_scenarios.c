@@ -1230,6 +1230,20 @@ static void test_time_steps(void **state)
     fr.dt_s = 1e-9f; /* clamped to 0.05 frames */
     assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
     assert_true(fabsf(r.dt_s - 0.05f / cfg.frame_rate) < 1e-7f);
+    /* any positive finite dt_s is a step, clamped, not a discontinuity: one
+     * whose frames underflow to 0 (a denormal) and one past 1e9 s (0.2 counted
+     * both as discontinuities; found by fuzzing) */
+    fr.dt_s = 1e-44f;
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 0);
+    assert_true(fabsf(r.dt_s - 0.05f / cfg.frame_rate) < 1e-7f);
+    fr.dt_s = 2e9f; /* clamped to 10^6 frames */
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 0);
+    assert_true(fabsf(r.dt_s - 1e6f / cfg.frame_rate) <= 1e-6f * (1e6f / cfg.frame_rate));
+    fr.dt_s = INFINITY;
+    assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_OK);
+    assert_int_equal(r.counters.time_discontinuities, 1);
     fr.time_kind = 3;
     assert_int_equal(gentrack_step_frame(all.trk, &fr, &r), GENTRACK_ERR_BAD_ARGUMENT);
     assert_zeroed(&r);

@@ -125,6 +125,13 @@ static void test_bad_images(void **state)
     assert_int_equal(gentrack_restore(&b, img, n - 1, b_mem, need), GENTRACK_ERR_BAD_IMAGE);
     assert_null(b);
     assert_int_equal(gentrack_restore(&b, img, 10, b_mem, need), GENTRACK_ERR_BAD_IMAGE);
+    /* every field of the head is checked, the writer's library version too
+     * (the checksum covers only what follows the head; found by fuzzing) */
+    for (i = 0; i < 4 * sizeof(uint32_t); i++) {
+        img[i] ^= 0x01;
+        assert_int_equal(gentrack_restore(&b, img, n, b_mem, need), GENTRACK_ERR_BAD_IMAGE);
+        img[i] ^= 0x01;
+    }
     for (i = 0; i < 200; i++) {
         const size_t at = (size_t)(sm_next(&rs) % n);
         img[at] ^= (uint8_t)(1u << (sm_next(&rs) % 8));

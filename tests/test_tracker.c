@@ -367,9 +367,9 @@ static void step_walkers(gentrack_tracker *trk, uint32_t frame, gentrack_result 
 }
 
 /* Each stage of a cluster-mode step is timed by exactly one lap, so a
- * one-tick-per-call clock gives every stage 1 tick (sampling 0 while there
- * are no tracks); global mode laps costs and assignment once per problem
- * more. Without a clock nothing is read and the ticks are 0. A clock about
+ * one-tick-per-call clock gives every stage 1 tick, also with no track to
+ * sample (0.2 skipped that lap, one clock read short of the header's
+ * count); global mode laps costs and assignment once per problem more. Without a clock nothing is read and the ticks are 0. A clock about
  * to wrap still gives whole ticks (differences modulo 2^64). */
 static void test_stage_clock(void **state)
 {
@@ -419,6 +419,16 @@ static void test_stage_clock(void **state)
                 assert_true(res.stage_ticks[GENTRACK_STAGE_ASSIGN] == 1);
                 assert_int_equal(clk.calls - before, GENTRACK_STAGE_COUNT + 1u);
             }
+        }
+        /* no tracks, no detections: every stage still gets its lap */
+        if (modes[m] != GENTRACK_ASSOC_GLOBAL) {
+            uint32_t before;
+            assert_int_equal(gentrack_reset(trk), GENTRACK_OK);
+            before = clk.calls;
+            assert_int_equal(gentrack_step(trk, NULL, 0, 1, &res), GENTRACK_OK);
+            assert_int_equal(res.n_tracks, 0);
+            assert_int_equal(clk.calls - before, GENTRACK_STAGE_COUNT + 1u);
+            assert_true(res.stage_ticks[GENTRACK_STAGE_SAMPLE] == 1);
         }
         /* an error return reads no clock */
         {
