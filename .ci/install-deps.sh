@@ -1,7 +1,10 @@
 #!/bin/sh
 # System packages gentrack's build, tests and tools need on Debian/Ubuntu.
 set -eu
-pkgs="meson ninja-build pkg-config gcc g++ libcmocka-dev valgrind gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm libopencv-dev libinih-dev python3 python3-venv cmake libeigen3-dev clang libclang-rt-14-dev"
+# libcmocka-dev is named with the native architecture: with the i386 copy
+# installed too (below), the plain name would count either as installed.
+native=$(dpkg --print-architecture)
+pkgs="meson ninja-build pkg-config gcc g++ libcmocka-dev:$native valgrind gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm libopencv-dev libinih-dev python3 python3-venv cmake libeigen3-dev clang libclang-rt-14-dev"
 missing=""
 for p in $pkgs; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
