@@ -156,7 +156,9 @@ int main(int argc, char **argv)
     }
 
     try {
-        std::vector<std::vector<gentrack_detection>> by_frame;
+        // frames 1..n_frames are stepped; by_frame holds those with detections
+        std::vector<gtk::FrameDets> by_frame;
+        int n_frames = 0;
         std::string name;
         int width, height;
         double fps = 30.0;
@@ -165,6 +167,7 @@ int main(int argc, char **argv)
             const gtk::DetFile d =
                 gtk::read_detections(det.empty() ? (fs::path(seqdir) / "det" / "det.txt").string() : det, seq);
             by_frame = gtk::by_frame(d, seq.seq_length);
+            n_frames = by_frame.empty() ? 0 : by_frame.back().frame;
             name = seq.name;
             width = seq.width;
             height = seq.height;
@@ -177,14 +180,18 @@ int main(int argc, char **argv)
                 p.targets = (int)targets;
             gtk::Scene scene(p, seed);
             for (int f = 0; f < p.frames; f++)
-                by_frame.push_back(scene.step().dets);
+                by_frame.push_back(gtk::FrameDets{f + 1, scene.step().dets});
+            n_frames = p.frames;
             name = "sim-" + preset;
             width = p.width;
             height = p.height;
             fps = p.fps;
         }
-        if (frames > 0 && (size_t)frames < by_frame.size())
-            by_frame.resize((size_t)frames);
+        if (frames > 0 && frames < n_frames) {
+            n_frames = (int)frames;
+            while (!by_frame.empty() && by_frame.back().frame > n_frames)
+                by_frame.pop_back();
+        }
 
         gentrack_config cfg;
         gentrack_config_default(&cfg);
@@ -202,7 +209,7 @@ int main(int argc, char **argv)
 
         size_t n_dets = 0;
         for (const auto &f : by_frame)
-            n_dets += f.size();
+            n_dets += f.dets.size();
         const InstructionCounter icount;
         for (long r = 0; r < repeat; r++) {
             gentrack_tracker *trk = nullptr;
@@ -212,16 +219,24 @@ int main(int argc, char **argv)
                 die("gentrack_set_clock failed");
             std::vector<double> ms;
             std::vector<std::vector<double>> stage_ms(GENTRACK_STAGE_COUNT);
-            ms.reserve(by_frame.size());
+            ms.reserve((size_t)n_frames);
             uint64_t tracks = 0, costs = 0, masks = 0, clusters = 0, shared = 0, splits = 0, problems = 0;
             uint32_t largest_cluster = 0, largest_problem = 0;
             long long instructions = 0;
-            for (size_t f = 0; f < by_frame.size(); f++) {
+            size_t next = 0; // the element of by_frame for a frame not yet stepped
+            for (int i = 0; i < n_frames; i++) {
+                const int frame = i + 1;
+                const gentrack_detection *dets = nullptr;
+                uint32_t n_in = 0;
+                if (next < by_frame.size() && by_frame[next].frame == frame) {
+                    dets = by_frame[next].dets.data();
+                    n_in = (uint32_t)by_frame[next].dets.size();
+                    next++;
+                }
                 gentrack_result res;
                 icount.start();
                 const auto t0 = Clock::now();
-                const gentrack_status st = gentrack_step(trk, by_frame[f].data(), (uint32_t)by_frame[f].size(),
-                                                         (uint32_t)(f + 1), &res);
+                const gentrack_status st = gentrack_step(trk, dets, n_in, (uint32_t)frame, &res);
                 ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
                 const long long ins = icount.stop();
                 instructions = ins < 0 || instructions < 0 ? -1 : instructions + ins;

@@ -336,7 +336,8 @@ void set_legacy_field(const LegacyKey &k, std::string_view value, gentrack_confi
         return;
     }
     float v = 0.0f;
-    if (k.unit == LegacyUnit::FRAMES_TO_SECONDS) {
+    const bool frames = k.unit == LegacyUnit::FRAMES_TO_SECONDS;
+    if (frames) {
         uint64_t n = 0;
         const std::string err = parse_unsigned(value, UINT32_MAX, n);
         if (!err.empty())
@@ -347,6 +348,16 @@ void set_legacy_field(const LegacyKey &k, std::string_view value, gentrack_confi
         if (!err.empty())
             throw ToolError(prefix + "bad value for " + k.old_name + ": " + err);
         v *= cfg.frame_rate;
+    }
+    // an f32 that is not finite is a bad value, converted or not (30 frames
+    // at frame_rate = 0 are inf seconds; 0 frames NaN)
+    if (!std::isfinite(v)) {
+        char rate[32];
+        const auto r = std::to_chars(rate, rate + sizeof rate, cfg.frame_rate);
+        throw ToolError(prefix + "bad value for " + k.old_name + ": " + quote(value, 60) +
+                        (frames ? " frames" : " per frame") + " at frame_rate = " +
+                        std::string(rate, static_cast<std::size_t>(r.ptr - rate)) + " is not a finite " +
+                        k.new_name);
     }
     const ConfigField *f = find_field(k.new_name);
     std::memcpy(reinterpret_cast<unsigned char *>(&cfg) + f->offset, &v, sizeof v);

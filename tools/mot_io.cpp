@@ -68,6 +68,11 @@ bool literal_overflows(std::string_view s)
         if (neg)
             exponent = -exponent;
     }
+    // |magnitude| is at most the literal's length: an exponent clamped far
+    // beyond that decides the same, and the sum cannot overflow
+    // ("1e9223372036854775807" is huge, not tiny)
+    constexpr long long kExponentLimit = 1000000000000000000LL;
+    exponent = std::clamp(exponent, -kExponentLimit, kExponentLimit);
     const long long magnitude = int_digits > 0 ? int_digits : -frac_zeros;
     return magnitude + exponent > 0;
 }
@@ -100,7 +105,10 @@ bool parse_double(std::string_view s, double &out)
 }
 
 // An integer ("12", or an integral number such as "12.0" or "1.2e1").
-// Values beyond +-1e18 are clamped there (still "too large" for any check).
+// Values beyond +-1e18 are clamped there (still "too large" for any check),
+// on both paths: a 19-digit integer fits a long long and is clamped too.
+constexpr long long kIntegerLimit = 1000000000000000000LL;
+
 bool parse_integral(std::string_view s, long long &out)
 {
     std::string_view t = s;
@@ -111,14 +119,14 @@ bool parse_integral(std::string_view s, long long &out)
         long long v = 0;
         const auto r = std::from_chars(t.data(), end, v);
         if (r.ec == std::errc() && r.ptr == end) {
-            out = v;
+            out = std::clamp(v, -kIntegerLimit, kIntegerLimit);
             return true;
         }
     }
     double d = 0.0;
     if (!parse_double(s, d) || !std::isfinite(d) || d != std::floor(d))
         return false;
-    out = d > 1e18 ? 1000000000000000000LL : d < -1e18 ? -1000000000000000000LL : static_cast<long long>(d);
+    out = d > 1e18 ? kIntegerLimit : d < -1e18 ? -kIntegerLimit : static_cast<long long>(d);
     return true;
 }
 
@@ -445,18 +453,29 @@ DetFile read_detections(const std::string &path, const SeqInfo &seq)
     return out;
 }
 
-std::vector<std::vector<gentrack_detection>> by_frame(const DetFile &file, int seq_length)
+std::vector<FrameDets> by_frame(const DetFile &file, int seq_length)
 {
-    // sized by the detections, never by seqLength alone: a seqinfo.ini that
-    // claims 2e9 frames must not make a 30-frame det.txt allocate gigabytes
-    int n = 0;
-    for (const DetRow &r : file.rows)
-        if (seq_length <= 0 || r.frame <= seq_length)
-            n = std::max(n, r.frame);
-    std::vector<std::vector<gentrack_detection>> frames(static_cast<std::size_t>(n));
-    for (const DetRow &r : file.rows)
-        if (r.frame >= 1 && r.frame <= n)
-            frames[static_cast<std::size_t>(r.frame) - 1].push_back(r.det);
+    // one element per frame that has a row, never one per frame number: a
+    // seqinfo.ini that claims 2e9 frames and a row at frame 2e9 must not make
+    // a 2-row det.txt allocate gigabytes
+    const auto earlier = [](const DetRow &a, const DetRow &b) { return a.frame < b.frame; };
+    const std::vector<DetRow> *rows = &file.rows;
+    std::vector<DetRow> sorted; // read_detections sorts; a DetFile made otherwise may not be
+    if (!std::is_sorted(rows->begin(), rows->end(), earlier)) {
+        sorted = file.rows;
+        std::stable_sort(sorted.begin(), sorted.end(), earlier);
+        rows = &sorted;
+    }
+    std::vector<FrameDets> frames;
+    for (const DetRow &r : *rows) {
+        if (r.frame < 1)
+            continue;
+        if (seq_length > 0 && r.frame > seq_length)
+            break;
+        if (frames.empty() || frames.back().frame != r.frame)
+            frames.push_back(FrameDets{r.frame, {}});
+        frames.back().dets.push_back(r.det);
+    }
     return frames;
 }
 

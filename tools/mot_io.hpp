@@ -113,13 +113,20 @@ struct DetFile {
  */
 DetFile read_detections(const std::string &path, const SeqInfo &seq);
 
-// Detections grouped by frame: element 0 holds frame 1, in file order within
-// a frame, up to the last frame that has a detection (and at most seq_length
-// frames: rows beyond it are left out, so a tool can process a prefix;
-// seq_length <= 0 means no limit). Frames after the last element have no
-// detections: callers treat an index past the end as an empty frame, so
-// memory follows the detections, not the seqLength a seqinfo.ini claims.
-std::vector<std::vector<gentrack_detection>> by_frame(const DetFile &file, int seq_length);
+// The detections of one frame.
+struct FrameDets {
+    int frame;                             // 1-based
+    std::vector<gentrack_detection> dets;  // in file order
+};
+
+// Detections grouped by frame: one element per frame that has a detection,
+// by increasing frame, in file order within a frame (none is empty); rows in
+// frames after seq_length are left out, so a tool can process a prefix
+// (seq_length <= 0 means no limit). Frames between two elements, and after
+// the last, have no detections. Memory follows the detections (the rows and
+// the distinct frames), never the frame numbers: a row at frame 2e9 costs
+// what a row at frame 2 does, whatever seqLength a seqinfo.ini claims.
+std::vector<FrameDets> by_frame(const DetFile &file, int seq_length);
 
 // ---- results ------------------------------------------------------------------
 

@@ -506,6 +506,42 @@ void test_bad_values(void **state)
     assert_int_equal(c.max_targets, UINT32_MAX);
 }
 
+// A 0.1 key whose conversion at the frame rate is not a finite float is a
+// bad value of its line, validated or not: 30 frames at frame_rate 0 are
+// inf seconds (0.2 stored max_coast_s = inf when the file was not
+// validated; found by fuzzing).
+void test_legacy_not_finite(void **state)
+{
+    (void)state;
+    const BadCase cases[] = {
+        {"frame_rate = 0\nmax_coast = 30", "bad value for max_coast: '30' frames at frame_rate = 0 is not a finite max_coast_s"},
+        {"frame_rate = 0\nmax_age = 0", "bad value for max_age: '0' frames at frame_rate = 0 is not a finite weak_max_age_s"},
+        {"frame_rate = 1e-30\nmax_age = 4294967295",
+         "bad value for max_age: '4294967295' frames at frame_rate = 1e-30 is not a finite weak_max_age_s"},
+        {"frame_rate = 1e30\nvmax = 1e10", "bad value for vmax: '1e10' per frame at frame_rate = 1e+30 is not a finite max_speed"},
+        {"frame_rate = -3e38\ntau_v = 2",
+         "bad value for tau_v: '2' per frame at frame_rate = -3e+38 is not a finite coast_min_speed"},
+    };
+    for (const BadCase &bc : cases)
+        for (const bool validate : {false, true}) {
+            const std::string p = write_file("# header\n" + std::string(bc.line) + "\nparticles = 3\n");
+            const gentrack_config before = defaults();
+            gentrack_config c = before;
+            EXPECT_STR(error_of([&] { gtk::apply_config_file(p, c, validate); }), p + ":3: " + bc.message);
+            assert_true(same(c, before)); // nothing applied
+        }
+    // a --set string alike
+    gentrack_config c = defaults();
+    gtk::apply_config_string("frame_rate", "0", c);
+    const gentrack_config before = c;
+    EXPECT_STR(error_of([&] { gtk::apply_config_string("max_coast", "30", c); }),
+               "--set: bad value for max_coast: '30' frames at frame_rate = 0 is not a finite max_coast_s");
+    assert_true(same(c, before));
+    // a finite conversion is stored, even one validation refuses later
+    gtk::apply_config_file(write_file("frame_rate = -2\nmax_coast = 30\n"), c, false);
+    assert_true(c.max_coast_s == -15.0f);
+}
+
 void test_validation_failure(void **state)
 {
     (void)state;
@@ -573,6 +609,7 @@ int main(void)
         cmocka_unit_test(test_entrances),
         cmocka_unit_test(test_unknown_key),
         cmocka_unit_test(test_bad_values),
+        cmocka_unit_test(test_legacy_not_finite),
         cmocka_unit_test(test_validation_failure),
         cmocka_unit_test(test_missing_file),
         cmocka_unit_test(test_config_string),

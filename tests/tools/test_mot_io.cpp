@@ -1,4 +1,5 @@
 // MOTChallenge file I/O of the tools: seqinfo.ini, det.txt policy, results.
+#include <chrono>
 #include <clocale>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
 
 extern "C" {
 #include <setjmp.h>
@@ -210,6 +213,85 @@ void test_seqinfo_broken_line(void **state)
     EXPECT_STR(error_of([&] { gtk::read_seqinfo(r); }), r + ":2: line too long for an INI file");
 }
 
+// ---- numbers ----------------------------------------------------------------
+
+// parse_integer clamps to +-1e18 on every path, also a 19-digit integer that
+// fits a long long (0.2 returned 7777777777770777700 as it was: only its
+// floating-point path clamped; found by fuzzing).
+void test_parse_integer(void **state)
+{
+    (void)state;
+    const struct {
+        const char *text;
+        long long value;
+    } good[] = {
+        {"12", 12},
+        {"-7", -7},
+        {"+3", 3},
+        {"-0", 0},
+        {"12.0", 12},
+        {"1.2e1", 12},
+        {"999999999999999999", 999999999999999999LL}, // just inside: exact
+        {"1000000000000000000", 1000000000000000000LL},
+        {"1000000000000000001", 1000000000000000000LL},
+        {"7777777777770777700", 1000000000000000000LL},
+        {"-7777777777770777700", -1000000000000000000LL},
+        {"9223372036854775807", 1000000000000000000LL},
+        {"-9223372036854775808", -1000000000000000000LL},
+        {"99999999999999999999", 1000000000000000000LL}, // beyond a long long
+        {"1e30", 1000000000000000000LL},
+        {"-1e30", -1000000000000000000LL},
+    };
+    for (const auto &g : good) {
+        long long n = 0;
+        if (!gtk::parse_integer(g.text, n))
+            fail_msg("parse_integer('%s') refused it", g.text);
+        if (n != g.value)
+            fail_msg("parse_integer('%s') = %lld, expected %lld", g.text, n, g.value);
+        double v = 0.0;
+        assert_true(gtk::parse_number(g.text, v)); // an integer is a number
+    }
+    for (const char *bad : {"", "1.5", "abc", "nan", "inf", "+-1", "0x10", "1 2", "12,"}) {
+        long long n = 42;
+        if (gtk::parse_integer(bad, n))
+            fail_msg("parse_integer('%s') accepted it as %lld", bad, n);
+        assert_true(n == 42);
+    }
+}
+
+// A literal beyond double's range is +-inf or +-0 by its magnitude, also
+// with an exponent near the largest long long (0.2 added the exponent to the
+// digit count and overflowed: "1e9223372036854775807" became 0, undefined
+// behaviour; found by fuzzing).
+void test_parse_number_huge_exponent(void **state)
+{
+    (void)state;
+    const double inf = HUGE_VAL;
+    const struct {
+        const char *text;
+        double value;
+    } cases[] = {
+        {"1e400", inf},
+        {"-1e400", -inf},
+        {"1e-400", 0.0},
+        {"1e9223372036854775807", inf},
+        {"12e9223372036854775807", inf},
+        {"-12e+9223372036854775807", -inf},
+        {"1e99999999999999999999", inf}, // the exponent beyond a long long
+        {"0.001e-9223372036854775807", 0.0},
+        {".0001e-9223372036854775806", 0.0},
+        {"1e-9223372036854775808", 0.0},
+        {"-1e-99999999999999999999", -0.0},
+    };
+    for (const auto &c : cases) {
+        double v = 42.0;
+        if (!gtk::parse_number(c.text, v))
+            fail_msg("parse_number('%s') refused it", c.text);
+        if (!(v == c.value && std::signbit(v) == std::signbit(c.value)))
+            fail_msg("parse_number('%s') = %g, expected %g", c.text, v, c.value);
+    }
+}
+
 // ---- det.txt ----------------------------------------------------------------
 
 void test_det_good(void **state)
@@ -243,19 +325,69 @@ void test_det_good(void **state)
     assert_true(d.rows[5].det.x == 10.0f && d.rows[5].det.y == 20.0f && d.rows[5].det.w == 3.0f &&
                 d.rows[5].det.confidence == 0.5f);
 
+    // one element per frame with detections: frame 2 and 5..10 have none
     const auto frames_v = gtk::by_frame(d, 10);
-    assert_int_equal(frames_v.size(), 4); // frames 5..10 have no detections
-    assert_int_equal(frames_v[0].size(), 2);
-    assert_int_equal(frames_v[1].size(), 0);
-    assert_int_equal(frames_v[2].size(), 3);
-    assert_int_equal(frames_v[3].size(), 1);
-    assert_true(frames_v[0][1].x == 100.0f && frames_v[2][2].x == 1.0f);
+    assert_int_equal(frames_v.size(), 3);
+    assert_int_equal(frames_v[0].frame, 1);
+    assert_int_equal(frames_v[0].dets.size(), 2);
+    assert_int_equal(frames_v[1].frame, 3);
+    assert_int_equal(frames_v[1].dets.size(), 3);
+    assert_int_equal(frames_v[2].frame, 4);
+    assert_int_equal(frames_v[2].dets.size(), 1);
+    assert_true(frames_v[0].dets[1].x == 100.0f && frames_v[1].dets[2].x == 1.0f);
     // a seqinfo.ini that claims 2e9 frames costs nothing for a short det.txt
-    assert_int_equal(gtk::by_frame(d, 2000000000).size(), 4);
-    assert_int_equal(gtk::by_frame(d, 0).size(), 4); // up to the last frame with detections
+    assert_int_equal(gtk::by_frame(d, 2000000000).size(), 3);
+    assert_int_equal(gtk::by_frame(d, 0).size(), 3); // no limit
     const auto prefix = gtk::by_frame(d, 2);        // a prefix drops the rest (frame 2 is empty)
     assert_int_equal(prefix.size(), 1);
-    assert_int_equal(prefix[0].size(), 2);
+    assert_int_equal(prefix[0].frame, 1);
+    assert_int_equal(prefix[0].dets.size(), 2);
+    assert_int_equal(gtk::by_frame(d, 3).size(), 2);
+}
+
+// A seqinfo.ini may claim 2^31 - 1 frames and a det.txt hold rows that far
+// out: reading and grouping them costs memory for the rows, not for the
+// frame numbers (0.2's by_frame made a vector per frame up to the last one
+// with a detection, ~48 GB for a row at frame 2e9; found by fuzzing).
+void test_det_far_frames(void **state)
+{
+    (void)state;
+    const std::string s = write_file("far/seqinfo.ini", "[Sequence]\nseqLength=2147483647\nimWidth=640\nimHeight=480\n");
+    const std::string p = write_file("far/det.txt", "1,-1,10,20,30,40,0.9\n"
+                                                    "2000000000,-1,1,2,3,4,0.5\n"
+                                                    "2147483647,-1,9,9,9,9,0.75\n"
+                                                    "2000000000,-1,5,6,7,8,0.25\n");
+    struct rusage before, after;
+    assert_int_equal(getrusage(RUSAGE_SELF, &before), 0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const gtk::SeqInfo seq = gtk::read_seqinfo(s);
+    assert_int_equal(seq.seq_length, 2147483647);
+    const gtk::DetFile d = gtk::read_detections(p, seq);
+    assert_int_equal(d.rows.size(), 4);
+    assert_int_equal(d.frames_with_dets, 3);
+    assert_int_equal(d.max_per_frame, 2);
+    const auto f = gtk::by_frame(d, seq.seq_length);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    assert_int_equal(getrusage(RUSAGE_SELF, &after), 0);
+    assert_int_equal(f.size(), 3);
+    assert_int_equal(f[0].frame, 1);
+    assert_int_equal(f[0].dets.size(), 1);
+    assert_true(f[0].dets[0].x == 10.0f);
+    assert_int_equal(f[1].frame, 2000000000);
+    assert_int_equal(f[1].dets.size(), 2); // sorted stably: file order within the frame
+    assert_true(f[1].dets[0].x == 1.0f && f[1].dets[1].x == 5.0f);
+    assert_int_equal(f[2].frame, 2147483647);
+    assert_true(f[2].dets.size() == 1 && f[2].dets[0].confidence == 0.75f);
+    // ru_maxrss is in KiB on Linux: far below the 48 GB of a vector per frame
+    const long grown_kib = after.ru_maxrss - before.ru_maxrss;
+    if (grown_kib >= 50 * 1024)
+        fail_msg("reading 4 rows grew the peak memory by %ld KiB", grown_kib);
+    if (seconds >= 10.0)
+        fail_msg("reading 4 rows took %.1f s", seconds);
+    // the limits still apply to far frames
+    assert_int_equal(gtk::by_frame(d, 2000000000).size(), 2);
+    assert_int_equal(gtk::by_frame(d, 1999999999).size(), 1);
+    assert_int_equal(gtk::by_frame(d, 0).size(), 3);
 }
 
 void test_det_fatal_fields(void **state)
@@ -406,7 +538,9 @@ void test_det_sorting(void **state)
     assert_int_equal(d.frames_with_dets, 3);
     assert_int_equal(d.max_per_frame, 3);
     const auto f = gtk::by_frame(d, 3);
-    assert_true(f[1][0].confidence == 0.1f && f[1][1].confidence == 0.2f && f[1][2].confidence == 0.6f);
+    assert_true(f.size() == 3 && f[1].frame == 2 && f[1].dets.size() == 3);
+    assert_true(f[1].dets[0].confidence == 0.1f && f[1].dets[1].confidence == 0.2f &&
+                f[1].dets[2].confidence == 0.6f);
 }
 
 // Several kinds at once: one message each, in the documented order.
@@ -570,7 +704,10 @@ int main(void)
         cmocka_unit_test(test_seqinfo_non_numeric),
         cmocka_unit_test(test_seqinfo_non_positive),
         cmocka_unit_test(test_seqinfo_broken_line),
+        cmocka_unit_test(test_parse_integer),
+        cmocka_unit_test(test_parse_number_huge_exponent),
         cmocka_unit_test(test_det_good),
+        cmocka_unit_test(test_det_far_frames),
         cmocka_unit_test(test_det_fatal_fields),
         cmocka_unit_test(test_det_fatal_frame),
         cmocka_unit_test(test_det_beyond_sequence),
