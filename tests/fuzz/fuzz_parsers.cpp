@@ -34,26 +34,6 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-// Where the parsers depart from the words of their headers in a way reported
-// but not yet settled (docs/security.md, "Fuzzing"), the harness accepts
-// what they do, so that fuzzing goes on past them; build with
-// -DGENTRACK_FUZZ_STRICT=1 to assert the headers' words instead.
-//   1. parse_integer is "clamped to +-1e18" only on its floating-point path:
-//      "7777777777770777700" (fits a long long) comes back as is.
-//   2. by_frame sizes its vector by the last frame that has a detection, so
-//      one det.txt row at frame 2e9 (with a seqLength that allows it) asks
-//      for ~48 GB: gentrack-bench reads det.txt that way. The harness calls
-//      by_frame only when the last frame is at most 100000.
-//   3. apply_config_file / apply_config_string refuse an f32 value that is
-//      not finite, but a 0.1 key converted at the frame rate is not checked:
-//      "frame_rate = 0" then "max_coast = 30" stores max_coast_s = inf (only
-//      validation, when asked for, refuses it).
-#ifndef GENTRACK_FUZZ_STRICT
-#define KNOWN_DEVIATIONS 1
-#else
-#define KNOWN_DEVIATIONS 0
-#endif
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -146,22 +126,29 @@ void check_detections(const gtk::DetFile &f, const gtk::SeqInfo &seq, const std:
     CHECK(f.frames_with_dets == frames);
     CHECK(f.max_per_frame == most);
 
-    // by_frame: only where the last frame is small (deviation 2)
+    // by_frame: every row up to the limit, one element per distinct frame,
+    // whatever the frame numbers (memory follows the rows)
     const int last = f.rows.back().frame;
-    if (!KNOWN_DEVIATIONS || last <= 100000) {
-        for (int limit : {seq.seq_length, 0, 1 + last / 2}) {
-            const auto frames_v = gtk::by_frame(f, limit);
-            std::size_t want = 0, got = 0;
-            for (const gtk::DetRow &r : f.rows)
-                if (limit <= 0 || r.frame <= limit)
-                    want++;
-            for (const auto &v : frames_v)
-                got += v.size();
-            CHECK(got == want);
-            CHECK(frames_v.empty() || !frames_v.back().empty()); // up to the last frame that has one
+    for (int limit : {seq.seq_length, 0, 1 + last / 2}) {
+        const std::vector<gtk::FrameDets> frames_v = gtk::by_frame(f, limit);
+        std::size_t next = 0; // the row the next detection must be
+        for (std::size_t k = 0; k < frames_v.size(); k++) {
+            const gtk::FrameDets &fd = frames_v[k];
+            CHECK(!fd.dets.empty());
+            CHECK(k == 0 || frames_v[k - 1].frame < fd.frame); // by increasing frame
             if (limit > 0)
-                CHECK(frames_v.size() <= static_cast<std::size_t>(limit));
+                CHECK(fd.frame <= limit);
+            for (const gentrack_detection &d : fd.dets) { // in file order
+                CHECK(next < f.rows.size());
+                const gtk::DetRow &r = f.rows[next++];
+                CHECK(r.frame == fd.frame);
+                CHECK(std::memcmp(&d, &r.det, sizeof d) == 0);
+            }
         }
+        CHECK(next == f.rows.size() || (limit > 0 && f.rows[next].frame > limit)); // none left out before the limit
+        CHECK(frames_v.size() <= static_cast<std::size_t>(f.frames_with_dets));
+        if (limit <= 0 || limit >= last)
+            CHECK(frames_v.size() == static_cast<std::size_t>(f.frames_with_dets));
     }
 }
 
@@ -250,11 +237,10 @@ void fuzz_config_file(std::string_view text, bool validate)
     if (validate)
         CHECK(gentrack_config_validate(&cfg) == GENTRACK_OK);
     CHECK(cfg.struct_size == sizeof(gentrack_config) && cfg.reserved_ == 0);
-    // f32 values that are not finite are refused ("bad value")
-    if (validate || !KNOWN_DEVIATIONS) // deviation 3
-        CHECK(floats_finite(cfg));
-    if (floats_finite(cfg))
-        check_round_trip(cfg, false);
+    // f32 values that are not finite are refused ("bad value"), converted
+    // 0.1 keys too
+    CHECK(floats_finite(cfg));
+    check_round_trip(cfg, false);
 }
 
 void fuzz_config_string(std::string_view text)
@@ -272,10 +258,8 @@ void fuzz_config_string(std::string_view text)
         CHECK(std::memcmp(&cfg, &before, sizeof cfg) == 0); // unchanged on error
         return;
     }
-    if (!KNOWN_DEVIATIONS) // deviation 3
-        CHECK(floats_finite(cfg));
-    if (floats_finite(cfg))
-        check_round_trip(cfg, false);
+    CHECK(floats_finite(cfg));
+    check_round_trip(cfg, false);
     try {
         gtk::check_config(cfg, "--set");
     } catch (const gtk::ToolError &e) {
@@ -297,9 +281,17 @@ void fuzz_numbers(std::string_view text)
         double d = 0.0;
         long long n = 0;
         if (gtk::parse_integer(s, n)) {
-            if (!KNOWN_DEVIATIONS) // deviation 1
-                CHECK(n >= -1000000000000000000LL && n <= 1000000000000000000LL); // clamped to +-1e18
+            CHECK(n >= -1000000000000000000LL && n <= 1000000000000000000LL); // clamped to +-1e18
             CHECK(gtk::parse_number(s, d));                                 // an integer is a number
+        }
+        if (gtk::parse_number(s, d)) {
+            // the value strtod gives in the C locale, out-of-range literals
+            // included (+-inf or +-0 by their magnitude, whatever the exponent)
+            const std::string z(s);
+            char *end = nullptr;
+            const double want = std::strtod(z.c_str(), &end);
+            CHECK(end == z.c_str() + z.size());
+            CHECK(std::isnan(d) ? std::isnan(want) : std::memcmp(&d, &want, sizeof d) == 0);
         }
         if (gtk::parse_number(s, d) && std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 1e15) {
             CHECK(gtk::parse_integer(s, n));

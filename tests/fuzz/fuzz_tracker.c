@@ -56,26 +56,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 #define MAX_DETS 40u      /* detections per step: over the largest max_detections (32) */
 #define MAX_T 16u         /* largest max_targets the decoder makes */
 #define MAX_DEAD 4096u    /* removed ids remembered (more are not checked) */
-/*
- * Where the library departs from the words of gentrack.h in a way reported
- * but not yet settled (docs/security.md, "Fuzzing"), the harness accepts
- * what the library does, so that fuzzing goes on past them; build with
- * -DGENTRACK_FUZZ_STRICT=1 to assert the header's words instead.
- *   1. the clock is read GENTRACK_STAGE_COUNT times, not + 1, in a cluster
- *      mode step that starts with no live track (no sampling lap).
- *   2. a cluster's w or h is +inf when its tracks span more than FLT_MAX
- *      (tracks at x = -3e38 and x = 3e38: groups.c subtracts the bounds).
- *   3. an image whose bytes 8..11 (the writer's library version, which the
- *      head records but neither checks nor checksums) changed restores.
- *   4. a GENTRACK_TIME_DT step whose dt_s is positive and finite but above
- *      1e9 s, or so small that dt_s x frame_rate is 0, is a discontinuity
- *      (one nominal frame) instead of being clamped to [0.05, 1e6] frames.
- */
-#ifndef GENTRACK_FUZZ_STRICT
-#define KNOWN_DEVIATIONS 1
-#else
-#define KNOWN_DEVIATIONS 0
-#endif
 #define DENORM_MIN 0x1p-149f /* the smallest denormal float (C11's FLT_TRUE_MIN) */
 
 /* The result being checked, printed on a violation when the environment has
@@ -731,8 +711,6 @@ static float expected_steps(const run_state *rs, const gentrack_frame *f, float 
         s = f->dt_s > 0.0f && isfinite(f->dt_s) ? f->dt_s * rate : 0.0f;
         if (f->dt_s > 0.0f && isfinite(f->dt_s) && !(s > 0.0f))
             s = 0.05f; /* the product underflowed: clamped up, not a discontinuity */
-        if (KNOWN_DEVIATIONS && (f->dt_s > 1.0e9f || !(f->dt_s * rate > 0.0f)))
-            s = 0.0f; /* deviation 4 */
         break;
     }
     if (!(s > 0.0f)) {
@@ -744,7 +722,7 @@ static float expected_steps(const run_state *rs, const gentrack_frame *f, float 
 
 /* Every documented property of a successful step's result. */
 static void check_result(run_state *rs, const gentrack_result *res, const gentrack_frame *f, float want_steps,
-                         int want_disc, uint32_t tracks_before)
+                         int want_disc)
 {
     const gentrack_config *cfg = gentrack_get_config(rs->trk);
     const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
@@ -782,10 +760,8 @@ static void check_result(run_state *rs, const gentrack_result *res, const gentra
         CHECK(rs->flags & RUN_CALLBACK);
     if (rs->flags & RUN_CLOCK) {
         uint64_t sum = 0;
-        if (!global && !(KNOWN_DEVIATIONS && tracks_before == 0))
-            CHECK(rs->clk.calls == GENTRACK_STAGE_COUNT + 1u);
-        else if (!global)
-            CHECK(rs->clk.calls == GENTRACK_STAGE_COUNT); /* deviation 1 */
+        if (!global)
+            CHECK(rs->clk.calls == GENTRACK_STAGE_COUNT + 1u); /* also with no live track */
         else
             CHECK(rs->clk.calls >= 2u);
         for (k = 0; k < GENTRACK_STAGE_COUNT; k++) {
@@ -892,10 +868,7 @@ static void check_result(run_state *rs, const gentrack_result *res, const gentra
         CHECK(c->id == i + 1u);
         CHECK(c->n_tracks <= res->n_tracks && c->split <= 1u);
         CHECK(isfinite(c->x) && isfinite(c->y));
-        if (KNOWN_DEVIATIONS) /* deviation 2 */
-            CHECK((isfinite(c->w) || c->w == INFINITY) && (isfinite(c->h) || c->h == INFINITY));
-        else
-            CHECK(isfinite(c->w) && isfinite(c->h));
+        CHECK(isfinite(c->w) && isfinite(c->h) && c->w >= 0.0f && c->h >= 0.0f); /* saturates at FLT_MAX */
     }
     CHECK(res->n_group_events <= 3u * cfg->max_targets);
     for (i = 0; i < res->n_group_events; i++)
@@ -998,7 +971,6 @@ static void do_step(run_state *rs, reader *r, int kind)
     int may_fail = 0, must_fail = 0, disc = 0;
     uint8_t *before = NULL;
     float want;
-    uint32_t tracks_before;
 
     gentrack_frame_init(&f);
     rs->label = next_label(r, rs->label);
@@ -1049,7 +1021,6 @@ static void do_step(run_state *rs, reader *r, int kind)
     }
 
     want = expected_steps(rs, &f, cfg->frame_rate, &disc);
-    tracks_before = rs->n_live;
     rs->app.calls = rs->app.fails = 0;
     rs->clk.calls = 0;
     if (kind == 2)
@@ -1070,7 +1041,7 @@ static void do_step(run_state *rs, reader *r, int kind)
         TRACE("  step %d frame %u (time %u, camera %u): %u dets -> %u tracks, %u events, %u clusters, dt %g\n", kind,
               f.frame, f.time_kind, f.camera.kind, n, res.n_tracks, res.n_events, res.n_clusters, res.dt_s);
         CHECK(!must_fail || kind == 0);
-        check_result(rs, &res, &f, want, disc, tracks_before);
+        check_result(rs, &res, &f, want, disc);
         rs->frames++;
         rs->last_label = f.frame;
         if (f.time_kind == GENTRACK_TIME_CLOCK_MS) {
@@ -1249,11 +1220,7 @@ static void do_state(run_state *rs, reader *r)
         const size_t at = ((size_t)u8(r) << 16 | (size_t)u16(r)) % size;
         img[at] ^= (uint8_t)(1u + u8(r) % 255u);
         st = gentrack_restore(&trk2, img, size, mem2, rs->need);
-        if (KNOWN_DEVIATIONS && at >= 8 && at < 12 && st == GENTRACK_OK) { /* deviation 3 */
-            CHECK(gentrack_check(trk2) == GENTRACK_OK);
-            break;
-        }
-        CHECK(st == GENTRACK_ERR_BAD_IMAGE);
+        CHECK(st == GENTRACK_ERR_BAD_IMAGE); /* any byte: the head's fields are checked, the rest checksummed */
         CHECK(trk2 == NULL);
         break;
     }

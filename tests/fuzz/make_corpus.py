@@ -10,10 +10,17 @@ tests/fuzz/corpus/parsers/  inputs for fuzz_parsers.cpp: a selector byte, then
                             a det.txt, seqinfo.ini, config file, ...
 tests/fuzz/parsers.dict     libFuzzer dictionary: every config key (read from
                             tools/config_file.cpp), the seqinfo.ini keys, tokens
-tests/fuzz/crashes/         one input per deviation the harnesses accept
-                            (crashes/README.md)
 
-The output is committed; run this again after changing either byte format.
+Each corpus folder is exactly what this script writes: the seeds of
+tracker_corpus() / parsers_corpus(), which reach the code's branches, plus
+the regression seeds of regression_seeds(), named regress-*: small
+hand-made equivalents of the inputs with which fuzzing found the code
+breaking its headers' words (all fixed; each harness asserts the words, so
+each seed fails on the code before its fix). A crash found later, once
+fixed, becomes one more regression seed here, with a note of what it tests.
+
+The output is committed; run this again after changing either byte format
+(and check that `git status` shows no other file in the corpus folders).
 The weight names are read from fuzz_tracker.c's table, so their indices
 follow it.
 """
@@ -215,7 +222,6 @@ eps_x = 0.1
     c["config-file"] = b"\x02" + cfg.encode()
     c["config-file-validated"] = b"\x08" + cfg.encode()
     c["config-file-errors"] = b"\x08" + b"max_targets = -1\nMax_Targets = 3\ncost_ceiling = 1e40\nentrance0 = 1,2,3\n"
-    c["config-legacy-zero-rate"] = b"\x02" + b"frame_rate = 0\nmax_coast = 30\n"
     # --set strings: selector 3
     for i, s in enumerate(("cost_ceiling=0.4", "eps_x = 0.1", "entrance1=0,0,10,10", "seed=0xdeadbeef",
                            "max_age=45", "tau_v=0.5", "unknown_key=1", "max_targets=4294967296")):
@@ -243,29 +249,34 @@ def parsers_dict():
     return "\n".join(lines) + "\n"
 
 
-def crash_inputs():
-    """One input per reported deviation (see the top of each harness and
-    crashes/README.md): each passes the normal build and fails the one
-    built with -DGENTRACK_FUZZ_STRICT=1."""
-    c = {}
-    # tracker 1: a cluster-mode step with no live track reads the clock STAGE_COUNT times
-    c["tracker-1-clock-reads"] = header(mode=1, clock=True) + step([det(0)])
-    # tracker 2: tracks at x = -3e38 and x = 3e38 in one cluster (one region): its w is inf
-    c["tracker-2-cluster-box-inf"] = header(mode=2, cols=1, rows=1) + b"".join(
+def regression_seeds():
+    """The inputs with which fuzzing found the code breaking its headers' words
+    (or undefined behaviour), as (tracker seeds, parsers seeds); all fixed,
+    each harness asserts the words (docs/security.md, "Fuzzing")."""
+    t, p = {}, {}
+    # a cluster-mode step with no live track read the clock GENTRACK_STAGE_COUNT times, not + 1
+    t["regress-clock-laps-no-tracks"] = header(mode=1, clock=True) + step([det(0)])
+    # tracks at x = -3e38 and x = 3e38 in one cluster (one region) gave it w = inf: it saturates at FLT_MAX
+    t["regress-cluster-box-saturates"] = header(mode=2, cols=1, rows=1) + b"".join(
         step([edge_det(0, 0, "3e38"), edge_det(1, 0, "-3e38")]) for _ in range(3))
-    # tracker 3: an image whose byte 8 (the writer's library version) changed restores
-    c["tracker-3-image-version"] = header() + scene(2) + bytes([STATE, 1, 0, 8, 0, 0])
-    # tracker 4: dt_s = 2e9 s, and dt_s = 1.4e-45 s at 0.1 frames/s, count as discontinuities
-    c["tracker-4-dt-large"] = header() + scene(2) + step([det(0)], kind=2, time=2 | 10 << 2)
-    c["tracker-4-dt-underflow"] = header(rate_index=4) + scene(2) + step([det(0)], kind=2, time=2 | 9 << 2)
-    # parsers 1: a 19-digit integer is not clamped to 1e18
-    c["parsers-1-integer-clamp"] = b"\x04" + b"7777777777770777700"
-    # parsers 2: one det.txt row at frame 2e9 makes by_frame allocate ~48 GB
-    c["parsers-2-by-frame-memory"] = (b"\x05[Sequence]\nseqLength=2147483647\nimWidth=640\nimHeight=480\n\x00"
-                                      b"2000000000,1,1,1,1,1,1\n")
-    # parsers 3: a 0.1 key converted at frame_rate 0 stores inf
-    c["parsers-3-legacy-inf"] = b"\x02" + b"frame_rate = 0\nmax_coast = 30\n"
-    return c
+    # an image whose byte 8 (the writer's library version) was changed restored: BAD_IMAGE
+    t["regress-image-lib-version"] = header() + scene(2) + bytes([STATE, 1, 0, 8, 0, 0])
+    # dt_s = 2e9 s was a discontinuity: a step clamped to 1e6 frames
+    t["regress-dt-large-clamped"] = header() + scene(2) + step([det(0)], kind=2, time=2 | 10 << 2)
+    # dt_s = 1.4e-45 s at 0.1 frames/s (the product underflows) was a discontinuity: clamped to 0.05 frames
+    t["regress-dt-underflow-clamped"] = header(rate_index=4) + scene(2) + step([det(0)], kind=2, time=2 | 9 << 2)
+    # parse_integer returned a 19-digit integer that fits a long long unclamped: clamped to 1e18
+    p["regress-integer-clamp"] = b"\x04" + b"7777777777770777700"
+    # seqLength = 2^31 - 1 and one det.txt row at frame 2e9: by_frame allocated ~48 GB
+    p["regress-det-far-frame"] = (b"\x05[Sequence]\nseqLength=2147483647\nimWidth=640\nimHeight=480\n\x00"
+                                  b"2000000000,1,1,1,1,1,1\n")
+    # a literal with an exponent near 2^63 overflowed the digit count + exponent sum (UBSan;
+    # "1e9223372036854775807" read as 0): +-inf or +-0 by its magnitude
+    p["regress-number-huge-exponent"] = b"\x04" + (b"1e9223372036854775807,-12e+9223372036854775807,"
+                                                   b"0.001e-9223372036854775807,1e-9223372036854775808")
+    # a 0.1 key converted at frame_rate 0 stored max_coast_s = inf: a bad value of its line
+    p["regress-legacy-zero-rate-inf"] = b"\x02" + b"frame_rate = 0\nmax_coast = 30\n"
+    return t, p
 
 
 def write_dir(path, files):
@@ -278,9 +289,9 @@ def write_dir(path, files):
 
 
 def main():
-    write_dir(os.path.join(HERE, "corpus", "tracker"), tracker_corpus())
-    write_dir(os.path.join(HERE, "corpus", "parsers"), parsers_corpus())
-    write_dir(os.path.join(HERE, "crashes"), crash_inputs())
+    tracker_regress, parsers_regress = regression_seeds()
+    write_dir(os.path.join(HERE, "corpus", "tracker"), {**tracker_corpus(), **tracker_regress})
+    write_dir(os.path.join(HERE, "corpus", "parsers"), {**parsers_corpus(), **parsers_regress})
     with open(os.path.join(HERE, "parsers.dict"), "w", encoding="utf-8") as f:
         f.write(parsers_dict())
 
