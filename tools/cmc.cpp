@@ -397,39 +397,7 @@ Motion CmcEstimator::estimate(const cv::Mat &bgr, const std::vector<gentrack_det
 
 // ---- writer -------------------------------------------------------------------
 
-CmcWriter::CmcWriter(const std::string &path) : path_(path), partial_(path + ".partial")
-{
-    const fs::path parent = fs::path(path).parent_path();
-    if (!parent.empty()) {
-        std::error_code ec;
-        fs::create_directories(parent, ec);
-        if (ec)
-            throw ToolError(path + ": cannot create directory '" + parent.string() + "': " + ec.message());
-    }
-    file_ = std::fopen(partial_.c_str(), "wb");
-    if (!file_) {
-        const int err = errno;
-        throw ToolError(path + ": cannot create " + partial_ + ": " + std::strerror(err));
-    }
-}
-
-CmcWriter::~CmcWriter()
-{
-    if (file_)
-        std::fclose(file_);
-    if (!committed_)
-        std::remove(partial_.c_str());
-}
-
-void CmcWriter::put(const std::string &s)
-{
-    if (committed_ || !file_)
-        throw ToolError(path_ + ": write after commit()");
-    if (std::fwrite(s.data(), 1, s.size(), file_) != s.size()) {
-        const int err = errno;
-        throw ToolError(path_ + ": cannot write " + partial_ + ": " + std::strerror(err));
-    }
-}
+CmcWriter::CmcWriter(const std::string &path) : file_(path) {}
 
 void CmcWriter::write(int frame, const Motion &m)
 {
@@ -440,33 +408,17 @@ void CmcWriter::write(int frame, const Motion &m)
         line += ',';
         line.append(buf, (size_t)(r.ptr - buf));
     }
-    put(line + "\n");
+    file_.put(line + "\n");
 }
 
 void CmcWriter::comment(const std::string &text)
 {
-    put("# " + text + "\n");
+    file_.put("# " + text + "\n");
 }
 
 void CmcWriter::commit()
 {
-    if (committed_ || !file_)
-        throw ToolError(path_ + ": commit() called twice");
-    const bool failed = std::ferror(file_) != 0 || std::fflush(file_) != 0;
-    const int err = errno;
-    const bool close_failed = std::fclose(file_) != 0;
-    file_ = nullptr;
-    std::error_code ec;
-    if (failed || close_failed) {
-        std::remove(partial_.c_str());
-        throw ToolError(path_ + ": cannot write " + partial_ + ": " + (err ? std::strerror(err) : "I/O error"));
-    }
-    fs::rename(partial_, path_, ec);
-    if (ec) {
-        std::remove(partial_.c_str());
-        throw ToolError(path_ + ": cannot rename " + partial_ + ": " + ec.message());
-    }
-    committed_ = true;
+    file_.commit();
 }
 
 } // namespace gtk

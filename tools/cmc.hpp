@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "gentrack/gentrack.h"
+#include "mot_io.hpp" // PartialFile
 
 namespace gtk {
 
@@ -146,7 +147,6 @@ private:
 class CmcWriter {
 public:
     explicit CmcWriter(const std::string &path);
-    ~CmcWriter();
     CmcWriter(const CmcWriter &) = delete;
     CmcWriter &operator=(const CmcWriter &) = delete;
     void write(int frame, const Motion &m);
@@ -154,10 +154,7 @@ public:
     void commit();
 
 private:
-    void put(const std::string &s);
-    std::string path_, partial_;
-    std::FILE *file_ = nullptr;
-    bool committed_ = false;
+    PartialFile file_;
 };
 
 } // namespace gtk

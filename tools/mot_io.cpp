@@ -503,10 +503,8 @@ template <typename Int> void append_int(std::string &out, Int v)
 
 } // namespace
 
-ResultsWriter::ResultsWriter(const std::string &path) : path_(path), partial_(path + ".partial")
+PartialFile::PartialFile(const std::string &path) : path_(path), partial_(path + ".partial")
 {
-    if (path.empty())
-        throw ToolError("results file: the path is empty");
     const fs::path parent = fs::path(path).parent_path();
     if (!parent.empty()) {
         std::error_code ec;
@@ -521,7 +519,7 @@ ResultsWriter::ResultsWriter(const std::string &path) : path_(path), partial_(pa
     }
 }
 
-ResultsWriter::~ResultsWriter()
+PartialFile::~PartialFile()
 {
     if (file_)
         std::fclose(file_);
@@ -529,48 +527,17 @@ ResultsWriter::~ResultsWriter()
         std::remove(partial_.c_str());
 }
 
-void ResultsWriter::write(int frame, uint32_t id, float x, float y, float w, float h, float conf)
-{
-    write_row(frame, id, x, y, w, h, conf);
-}
-
-void ResultsWriter::write_detection(int frame, float x, float y, float w, float h, float conf)
-{
-    write_row(frame, -1, x, y, w, h, conf);
-}
-
-void ResultsWriter::write_row(int frame, long long id, float x, float y, float w, float h, float conf)
+void PartialFile::put(const std::string &s)
 {
     if (committed_ || !file_)
         throw ToolError(path_ + ": write after commit()");
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(w) || !std::isfinite(h) || !std::isfinite(conf))
-        throw ToolError(path_ + ": frame " + std::to_string(frame) + ", id " + std::to_string(id) +
-                        ": refusing to write a non-finite box");
-    std::string line;
-    line.reserve(96);
-    append_int(line, frame);
-    line += ',';
-    append_int(line, id);
-    for (float v : {x, y, w, h}) {
-        line += ',';
-        append_fixed(line, v, 2);
-    }
-    line += ',';
-    append_fixed(line, conf, 3);
-    line += ",-1,-1,-1\n";
-    if (std::fwrite(line.data(), 1, line.size(), file_) != line.size()) {
+    if (std::fwrite(s.data(), 1, s.size(), file_) != s.size()) {
         const int err = errno;
         throw ToolError(path_ + ": cannot write " + partial_ + ": " + std::strerror(err));
     }
-    rows_++;
 }
 
-void ResultsWriter::write(int frame, const gentrack_track &track)
-{
-    write(frame, track.id, track.x, track.y, track.w, track.h, track.confidence);
-}
-
-void ResultsWriter::commit()
+void PartialFile::commit()
 {
     if (committed_ || !file_)
         throw ToolError(path_ + ": commit() called again after it succeeded or failed");
@@ -592,6 +559,60 @@ void ResultsWriter::commit()
         throw ToolError(path_ + ": cannot rename " + partial_ + " to it: " + std::strerror(err));
     }
     committed_ = true;
+}
+
+namespace {
+const std::string &results_path(const std::string &path)
+{
+    if (path.empty())
+        throw ToolError("results file: the path is empty");
+    return path;
+}
+} // namespace
+
+ResultsWriter::ResultsWriter(const std::string &path) : file_(results_path(path)) {}
+
+void ResultsWriter::write(int frame, uint32_t id, float x, float y, float w, float h, float conf)
+{
+    write_row(frame, id, x, y, w, h, conf);
+}
+
+void ResultsWriter::write_detection(int frame, float x, float y, float w, float h, float conf)
+{
+    write_row(frame, -1, x, y, w, h, conf);
+}
+
+void ResultsWriter::write_row(int frame, long long id, float x, float y, float w, float h, float conf)
+{
+    if (file_.committed())
+        throw ToolError(path() + ": write after commit()");
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(w) || !std::isfinite(h) || !std::isfinite(conf))
+        throw ToolError(path() + ": frame " + std::to_string(frame) + ", id " + std::to_string(id) +
+                        ": refusing to write a non-finite box");
+    std::string line;
+    line.reserve(96);
+    append_int(line, frame);
+    line += ',';
+    append_int(line, id);
+    for (float v : {x, y, w, h}) {
+        line += ',';
+        append_fixed(line, v, 2);
+    }
+    line += ',';
+    append_fixed(line, conf, 3);
+    line += ",-1,-1,-1\n";
+    file_.put(line);
+    rows_++;
+}
+
+void ResultsWriter::write(int frame, const gentrack_track &track)
+{
+    write(frame, track.id, track.x, track.y, track.w, track.h, track.confidence);
+}
+
+void ResultsWriter::commit()
+{
+    file_.commit();
 }
 
 } // namespace gtk

@@ -142,10 +142,36 @@ std::vector<FrameDets> by_frame(const DetFile &file, int seq_length);
  * like a complete result. The parent directory is created if missing.
  * Every failure is a ToolError naming path.
  */
+// A file written under PATH.partial and renamed to PATH by commit(), so a
+// reader never sees half a file: destroyed without commit() (an error, an
+// exception), the partial file is removed. The parent folder is created.
+// Throws ToolError naming PATH for every failure.
+class PartialFile {
+public:
+    explicit PartialFile(const std::string &path);
+    ~PartialFile();
+    PartialFile(const PartialFile &) = delete;
+    PartialFile &operator=(const PartialFile &) = delete;
+
+    // Appends s. Throws after commit() or on a write error.
+    void put(const std::string &s);
+    // Flush, check, close, rename to path().
+    void commit();
+
+    const std::string &path() const { return path_; }
+    const std::string &partial_path() const { return partial_; }
+    bool committed() const { return committed_; }
+
+private:
+    std::string path_;
+    std::string partial_;
+    std::FILE *file_ = nullptr;
+    bool committed_ = false;
+};
+
 class ResultsWriter {
 public:
     explicit ResultsWriter(const std::string &path);
-    ~ResultsWriter();
     ResultsWriter(const ResultsWriter &) = delete;
     ResultsWriter &operator=(const ResultsWriter &) = delete;
 
@@ -160,18 +186,15 @@ public:
     // Finishes the file: flush, check, close, rename to path().
     void commit();
 
-    const std::string &path() const { return path_; }
-    const std::string &partial_path() const { return partial_; }
+    const std::string &path() const { return file_.path(); }
+    const std::string &partial_path() const { return file_.partial_path(); }
     std::size_t rows() const { return rows_; }
-    bool committed() const { return committed_; }
+    bool committed() const { return file_.committed(); }
 
 private:
     void write_row(int frame, long long id, float x, float y, float w, float h, float conf);
-    std::string path_;
-    std::string partial_;
-    std::FILE *file_ = nullptr;
+    PartialFile file_;
     std::size_t rows_ = 0;
-    bool committed_ = false;
 };
 
 } // namespace gtk
