@@ -3,6 +3,8 @@
 #include <float.h>
 #include <math.h>
 
+#include "sort.h"
+
 /* Heapsort of n 64-bit keys ascending (in place, no recursion). */
 static void sift64(uint64_t *a, uint32_t n, uint32_t i)
 {
@@ -40,15 +42,7 @@ static void sort64(uint64_t *a, uint32_t n)
 /* Index of id in the ascending prev[0..n), or UINT32_MAX. */
 static uint32_t find_prev(const gentrack_groups *g, uint32_t id)
 {
-    uint32_t lo = 0, hi = g->n_prev;
-    while (lo < hi) {
-        const uint32_t mid = lo + (hi - lo) / 2u;
-        if (g->prev[mid] < id)
-            lo = mid + 1u;
-        else
-            hi = mid;
-    }
-    return lo < g->n_prev && g->prev[lo] == id ? lo : UINT32_MAX;
+    return gentrack_find_sorted(g->prev, g->n_prev, id);
 }
 
 typedef struct group_sink {

@@ -22,6 +22,19 @@ static void sift(uint32_t *idx, uint32_t n, uint32_t i, const float *key)
     }
 }
 
+uint32_t gentrack_find_sorted(const uint32_t *a, uint32_t n, uint32_t key)
+{
+    uint32_t lo = 0, hi = n;
+    while (lo < hi) {
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (a[mid] < key)
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    return lo < n && a[lo] == key ? lo : UINT32_MAX;
+}
+
 void gentrack_sort_by_key(uint32_t *idx, uint32_t n, const float *key)
 {
     uint32_t i, t;

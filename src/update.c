@@ -5,6 +5,7 @@
 
 #include "pso.h"
 #include "sample.h"
+#include "sort.h"
 #include "velocity.h"
 
 /* An event of track t with its box as it is now (for REMOVED: its last box)
@@ -483,15 +484,7 @@ void gentrack_update_tracks(gentrack_update_ctx *c)
 /* The live index of track id, or UINT32_MAX (ids are sorted). */
 static uint32_t find_id(const gentrack_tracks *tr, uint32_t id)
 {
-    uint32_t lo = 0, hi = tr->n;
-    while (lo < hi) {
-        const uint32_t mid = lo + (hi - lo) / 2u;
-        if (tr->id[mid] < id)
-            lo = mid + 1u;
-        else
-            hi = mid;
-    }
-    return lo < tr->n && tr->id[lo] == id ? lo : UINT32_MAX;
+    return gentrack_find_sorted(tr->id, tr->n, id);
 }
 
 int gentrack_update_remove(gentrack_update_ctx *c, uint32_t id)
