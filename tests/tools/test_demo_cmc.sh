@@ -17,15 +17,7 @@ gentrack_eval=${GENTRACK_EVAL:-$repo/tools/gentrack-eval}
 for t in gentrack-demo gentrack-sim; do
     [ -x "$bin/$t" ] || { echo "skip: $bin/$t not built"; exit 77; }
 done
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok: $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
-demo() { "$bin/gentrack-demo" "$@" >"$tmp/log" 2>&1; echo $? >"$tmp/rc"; }
-rc() { cat "$tmp/rc"; }
-says() { grep -q -- "$1" "$tmp/log"; }
-no_results() { [ ! -e "$1" ] && [ ! -e "$1.partial" ]; }
+. "$(cd "$(dirname "$0")" && pwd)/demo_lib.sh"
 
 # identity switches of results $2 against the gt of sequence $1
 crude_idsw() {

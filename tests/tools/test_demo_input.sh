@@ -6,15 +6,7 @@
 # Usage: test_demo_input.sh BUILD_TOOLS_DIR
 set -u
 bin=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok: $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
-demo() { "$bin/gentrack-demo" "$@" >"$tmp/log" 2>&1; echo $? >"$tmp/rc"; }
-rc() { cat "$tmp/rc"; }
-says() { grep -q -- "$1" "$tmp/log"; }
-no_results() { [ ! -e "$1" ] && [ ! -e "$1.partial" ]; }
+. "$(cd "$(dirname "$0")" && pwd)/demo_lib.sh"
 
 "$bin/gentrack-sim" --out "$tmp/seq" --preset robot --frames 20 --seed 5 --images >/dev/null 2>&1 \
     || { echo "FAIL: gentrack-sim"; exit 1; }

@@ -10,15 +10,7 @@ bin=$1
 for t in gentrack-demo gentrack-sim; do
     [ -x "$bin/$t" ] || { echo "skip: $bin/$t not built"; exit 77; }
 done
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); echo "ok: $1"; }
-bad() { fail=$((fail + 1)); echo "FAIL: $1"; }
-demo() { "$bin/gentrack-demo" "$@" >"$tmp/log" 2>&1; echo $? >"$tmp/rc"; }
-rc() { cat "$tmp/rc"; }
-says() { grep -q -- "$1" "$tmp/log"; }
-no_results() { [ ! -e "$1" ] && [ ! -e "$1.partial" ]; }
+. "$(cd "$(dirname "$0")" && pwd)/demo_lib.sh"
 # MOTChallenge results rows: 10 fields, frame in 1..$2, id >= 1, positive size, -1 tail
 results_ok() {
     awk -F, -v n="$2" 'NF != 10 || $1 !~ /^[0-9]+$/ || $1 < 1 || $1 > n || $2 !~ /^[0-9]+$/ || $2 < 1 ||
