@@ -36,13 +36,25 @@ static int track_takes_part(const gentrack_tracks *tr, uint32_t coast_frames, ui
     return tr->lost[t] < (float)coast_frames && gentrack_box_valid(&tr->pred[t]);
 }
 
+/* A track matched in the previous frame (lost 0) must overlap detection k by
+ * min_match_iou (beyond the paper): its prediction is one frame old, so a
+ * detection it barely overlaps is someone else, however confident, and eq.5
+ * alone would take it when the track's own detection is weak. A coasting
+ * track's prediction drifts, so eq.12 alone decides for it. */
+static int overlap_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_box *det)
+{
+    return !(cfg->min_match_iou > 0.0f) || tr->lost[t] > 0.0f ||
+           gentrack_box_iou(&tr->pred[t], det) >= cfg->min_match_iou;
+}
+
 /* eq.12 for track t and detection k of a track that takes part, r the
- * detection's mask radius; a track matches only its own class unless
- * match_across_classes is set. */
+ * detection's mask radius, and the overlap rule above; a track matches only
+ * its own class unless match_across_classes is set. */
 static int pair_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_dets *d,
                    uint32_t k, float r)
 {
-    return (cfg->match_across_classes || tr->cls[t] == d->cls[k]) && gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], r);
+    return (cfg->match_across_classes || tr->cls[t] == d->cls[k]) &&
+           gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], r) && overlap_ok(cfg, tr, t, &d->box[k]);
 }
 
 static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,

@@ -81,6 +81,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->grid_inflate = 0.25f;
     cfg->pair_radius = 1.5f;
     cfg->size_gate = 1.3f;
+    cfg->min_match_iou = 0.3f; /* SORT's iou_threshold */
 
     cfg->birth_confidence = 0.8f;
     cfg->report_penalty = 0.0f;
@@ -207,7 +208,7 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
     if (!in_range_f(cfg->grid_inflate, 0.0f, 4.0f))
         return GENTRACK_ERR_CFG_GRID_INFLATE;
     if (!in_range_f(cfg->pair_radius, 1.0f, 100.0f) || cfg->pair_radius == 1.0f ||
-        !(cfg->size_gate == 0.0f || in_range_f(cfg->size_gate, 1.0f, 100.0f)))
+        !(cfg->size_gate == 0.0f || in_range_f(cfg->size_gate, 1.0f, 100.0f)) || !in_unit(cfg->min_match_iou))
         return GENTRACK_ERR_CFG_MASK_RADIUS;
     if (!in_unit(cfg->birth_confidence) || !in_unit(cfg->report_penalty) ||
         !in_range_f(cfg->report_coast_s, 0.0f, cfg->max_coast_s))

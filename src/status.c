@@ -72,7 +72,7 @@ const char *gentrack_strerror(gentrack_status status)
         return "config: eq.7-9 need recovery_threshold, global_best_trust, entrance_penalty in [0, 1], penalty_onset "
                "in (1, 1000], neighbour_follow_cosine in [-1, 1], coast_min_speed in [0, 1e6]";
     case GENTRACK_ERR_CFG_GRID_INFLATE: return "config: eq.11 needs grid_inflate in [0, 4]";
-    case GENTRACK_ERR_CFG_MASK_RADIUS: return "config: eq.12 needs pair_radius in (1, 100] and size_gate 0 or in [1, 100]";
+    case GENTRACK_ERR_CFG_MASK_RADIUS: return "config: eq.12 needs pair_radius in (1, 100], size_gate 0 or in [1, 100], min_match_iou in [0, 1]";
     case GENTRACK_ERR_CFG_LIFECYCLE:
         return "config: birth_confidence and report_penalty must be in [0, 1], report_coast_s in [0, max_coast_s]";
     case GENTRACK_ERR_CFG_ENTRANCES:

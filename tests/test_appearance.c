@@ -179,8 +179,9 @@ static uint32_t run_steal(float weight, uint32_t *id_a, uint32_t *id_b)
     *id_b = id_on_det(&res, 1);
     assert_true(*id_a != 0 && *id_b != 0 && *id_a != *id_b);
     /* A's predicted centre is (220, 200), B's (252, 200); B's detection
-     * arrives at 230: closer to A's prediction than to B's */
-    d[0] = det_at(230.0f, 200.0f, 0.9f);
+     * arrives at 234: closer to A's prediction than to B's, and still
+     * overlapping B's by IoU 0.38 (min_match_iou is 0.3) */
+    d[0] = det_at(234.0f, 200.0f, 0.9f);
     step(&r, d, 1, desc_b, &res);
     got = id_on_det(&res, 0);
     rig_close(&r);

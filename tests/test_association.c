@@ -450,6 +450,19 @@ static double pair_cost_raw(const gentrack_tracker *st, uint32_t t, uint32_t k)
                                       st->tracks.pen[t]);
 }
 
+/* The min_match_iou rule, by its words: a track matched in the previous
+ * frame (lost 0) pairs only with detections overlapping its prediction by
+ * IoU >= min_match_iou. */
+static int overlap_valid(const gentrack_tracker *st, uint32_t t, uint32_t k)
+{
+    const gentrack_box *p = &st->tracks.pred[t], *d = &st->dets.box[k];
+    const double ix = fmin(p->u + 0.5 * p->w, d->u + 0.5 * d->w) - fmax(p->u - 0.5 * p->w, d->u - 0.5 * d->w);
+    const double iy = fmin(p->v + 0.5 * p->h, d->v + 0.5 * d->h) - fmax(p->v - 0.5 * p->h, d->v - 0.5 * d->h);
+    const double inter = ix > 0.0 && iy > 0.0 ? ix * iy : 0.0;
+    const double iou = inter / ((double)p->w * p->h + (double)d->w * d->h - inter);
+    return st->tracks.lost[t] > 0.0f || iou >= (double)st->cfg.min_match_iou;
+}
+
 static void scene_cache(const gentrack_tracker *st)
 {
     uint32_t t, k;
@@ -457,7 +470,8 @@ static void scene_cache(const gentrack_tracker *st)
     for (t = 0; t < st->tracks.n; t++)
         for (k = 0; k < st->dets.n; k++) {
             const size_t i = (size_t)t * B_D + k;
-            g_valid[i] = (uint8_t)gentrack_pair_valid(&st->cfg, &st->tracks.pred[t], &st->dets.box[k]);
+            g_valid[i] = (uint8_t)(gentrack_pair_valid(&st->cfg, &st->tracks.pred[t], &st->dets.box[k]) &&
+                                   overlap_valid(st, t, k));
             g_cost[i] = g_valid[i] ? pair_cost_raw(st, t, k) : INFINITY;
             g_valid_pairs += g_valid[i];
         }
@@ -1716,10 +1730,14 @@ static void test_edge_wholly_outside(void **state)
     }
     {
         static int32_t mg[B_T], mc[B_T];
-        const gentrack_config g = cfg_bench(GENTRACK_ASSOC_GLOBAL, 0, 64);
+        gentrack_config g = cfg_bench(GENTRACK_ASSOC_GLOBAL, 0, 64);
         uint8_t *gmem;
-        gentrack_tracker *st = open_tracker(&g, &gmem);
+        gentrack_tracker *st;
         gentrack_counters ctr;
+        /* eq.12 alone: the detection reaching in overlaps the outside
+         * track's prediction by IoU 0.14 only; the clusters are under test */
+        g.min_match_iou = 0.0f;
+        st = open_tracker(&g, &gmem);
         put_track_exact(st, 0, mkbox(-35.0f, 240.0f, 40.0f, 100.0f), 0.0f);
         put_track_exact(st, 1, mkbox(320.0f, 240.0f, 40.0f, 100.0f), 0.0f);
         put_det(st, 0, mkbox(-5.0f, 240.0f, 40.0f, 100.0f), 0.9f);
@@ -1733,9 +1751,11 @@ static void test_edge_wholly_outside(void **state)
         assert_int_equal(mg[0], 0);
         assert_int_equal(mg[1], 1);
         for (m = 0; m < 3; m++) {
-            const gentrack_config c = cfg_bench(cluster_modes[m], 0, 64);
+            gentrack_config c = cfg_bench(cluster_modes[m], 0, 64);
             uint8_t *cmem;
-            gentrack_tracker *ct = open_tracker(&c, &cmem);
+            gentrack_tracker *ct;
+            c.min_match_iou = 0.0f;
+            ct = open_tracker(&c, &cmem);
             run_clustered(ct, st, mc, &ctr);
             check_clusters_struct(ct, st);
             if (cluster_modes[m] != GENTRACK_ASSOC_REGION)
@@ -1821,6 +1841,9 @@ static void topn_open(topn_bench *b)
                     c1 = cfg_bench(GENTRACK_ASSOC_CLUSTERED, 1, 64);
     /* a ceiling high enough that every valid pair of the scene pays for itself */
     g.cost_ceiling = c0.cost_ceiling = c1.cost_ceiling = 0.9f;
+    /* eq.12 alone: the construction's pairs barely overlap (X1-k has IoU 0),
+     * and the rule under test is stage 3's, not min_match_iou's */
+    g.min_match_iou = c0.min_match_iou = c1.min_match_iou = 0.0f;
     b->st = open_tracker(&g, &b->gmem);
     b->c0 = open_tracker(&c0, &b->mem0);
     b->c1 = open_tracker(&c1, &b->mem1);
@@ -1831,6 +1854,67 @@ static void topn_close(topn_bench *b)
     t_free(b->gmem);
     t_free(b->mem0);
     t_free(b->mem1);
+}
+
+/*
+ * min_match_iou. One track at (300, 240), 40x100, its particles all on its
+ * prediction; one detection of confidence 1 shifted right by dx, so their
+ * IoU is (40 - dx) / (40 + dx): dx 24 gives 0.25, dx 20 gives 1/3. The eq.5 cost of dx 24 is
+ * well under the ceiling, so eq.12 alone matches it; the rule decides.
+ */
+static int32_t overlap_match(uint32_t mode, float min_iou, float lost, float dx)
+{
+    static int32_t out[B_T];
+    gentrack_config c = cfg_bench(mode, 1, 64);
+    uint8_t *mem;
+    gentrack_tracker *st;
+    gentrack_counters ctr;
+    c.min_match_iou = min_iou;
+    st = open_tracker(&c, &mem);
+    put_track_exact(st, 0, mkbox(300.0f, 240.0f, 40.0f, 100.0f), 0.0f);
+    st->tracks.lost[0] = lost;
+    st->tracks.n = 1;
+    st->next_id = 2u;
+    put_det(st, 0, mkbox(300.0f + dx, 240.0f, 40.0f, 100.0f), 1.0f);
+    st->dets.n = 1;
+    assert_true(gentrack_pair_cost(&c, &st->particles, 0, &st->dets.box[0], 1.0f, 0.0f) < 0.8f * c.cost_ceiling);
+    if (mode == GENTRACK_ASSOC_GLOBAL) {
+        run_global(st, out, &ctr);
+    } else {
+        uint8_t *cmem;
+        gentrack_tracker *ct = open_tracker(&c, &cmem);
+        run_clustered(ct, st, out, &ctr);
+        t_free(cmem);
+    }
+    t_free(mem);
+    return out[0];
+}
+
+static void test_min_match_iou(void **state)
+{
+    const uint32_t modes[4] = {GENTRACK_ASSOC_GLOBAL, GENTRACK_ASSOC_CLUSTERED, GENTRACK_ASSOC_AUTO,
+                               GENTRACK_ASSOC_REGION};
+    const gentrack_box p = mkbox(300.0f, 240.0f, 40.0f, 100.0f), d24 = mkbox(324.0f, 240.0f, 40.0f, 100.0f);
+    const float iou24 = gentrack_box_iou(&p, &d24);
+    uint32_t m;
+    gentrack_config c;
+    (void)state;
+    assert_true(fabsf(iou24 - 0.25f) < 1e-6f);
+    gentrack_config_default(&c);
+    assert_true(c.min_match_iou == 0.3f); /* the documented default, SORT's iou_threshold */
+    for (m = 0; m < 4; m++) {
+        /* seen last frame: IoU 0.25 < 0.3 is no pair, 1/3 is */
+        assert_int_equal(overlap_match(modes[m], 0.3f, 0.0f, 24.0f), -1);
+        assert_int_equal(overlap_match(modes[m], 0.3f, 0.0f, 20.0f), 0);
+        /* at the threshold exactly: a pair (>=); a float above it: none */
+        assert_int_equal(overlap_match(modes[m], iou24, 0.0f, 24.0f), 0);
+        assert_int_equal(overlap_match(modes[m], nextafterf(iou24, 1.0f), 0.0f, 24.0f), -1);
+        /* 0: the paper's mask, eq.12 alone */
+        assert_int_equal(overlap_match(modes[m], 0.0f, 0.0f, 24.0f), 0);
+        /* a coasting track's prediction drifts: the rule does not hold it */
+        assert_int_equal(overlap_match(modes[m], 0.3f, 1.0f, 24.0f), 0);
+        assert_int_equal(overlap_match(modes[m], 1.0f, 2.5f, 24.0f), 0);
+    }
 }
 
 /*
@@ -2019,6 +2103,7 @@ int main(void)
         cmocka_unit_test_teardown(test_edge_wholly_outside, teardown),
         cmocka_unit_test_teardown(test_edge_coarse_cells, teardown),
         cmocka_unit_test_teardown(test_shared_top_n, teardown),
+        cmocka_unit_test_teardown(test_min_match_iou, teardown),
         cmocka_unit_test_teardown(test_region_detection_cap, teardown),
     };
     detect_valgrind();

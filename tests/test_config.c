@@ -173,6 +173,10 @@ static void test_time_and_motion(void **state)
     EXPECT(size_gate, 0.5f, GENTRACK_ERR_CFG_MASK_RADIUS); /* 0 or >= 1 */
     EXPECT(size_gate, 101.0f, GENTRACK_ERR_CFG_MASK_RADIUS);
     EXPECT(size_gate, NAN, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(min_match_iou, -0.01f, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(min_match_iou, 1.01f, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(min_match_iou, NAN, GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(min_match_iou, INFINITY, GENTRACK_ERR_CFG_MASK_RADIUS);
     /* the edges of each range are valid */
     EXPECT_VALID(frame_rate, GENTRACK_FRAME_RATE_MIN);
     EXPECT_VALID(frame_rate, GENTRACK_FRAME_RATE_MAX);
@@ -183,6 +187,8 @@ static void test_time_and_motion(void **state)
     EXPECT_VALID(filter_gain_v, 0.0f);
     EXPECT_VALID(size_gate, 0.0f);
     EXPECT_VALID(size_gate, 1.0f);
+    EXPECT_VALID(min_match_iou, 0.0f);
+    EXPECT_VALID(min_match_iou, 1.0f);
     EXPECT_VALID(velocity_model, GENTRACK_VELOCITY_REGRESSION);
     EXPECT_VALID(coast_model, GENTRACK_COAST_PAPER);
 }

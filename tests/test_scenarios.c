@@ -795,6 +795,68 @@ static void test_gone_too_long_new_id(void **state)
     }
 }
 
+/*
+ * A walker's own detection turns weak for one frame (confidence 0.05: the
+ * person half hidden) just as somebody steps out beside it, detected at
+ * 0.78 (below birth_confidence) 26 px to its left, IoU 0.21 with its
+ * prediction. eq.5's confidence term prices the walker's own detection out
+ * and leaves the stranger's under the ceiling: without min_match_iou the
+ * track jumps onto the stranger (an identity switch, MOT17-04's worst); with
+ * it the track coasts one frame and takes its own person back.
+ */
+static void run_weak_own_detection(float min_iou, int32_t *took, int32_t *next)
+{
+    gentrack_config cfg = cfg_small();
+    gentrack_detection d[2];
+    gentrack_result res;
+    const gentrack_track *k;
+    uint32_t f, id;
+    tbox tb;
+    cfg.min_match_iou = min_iou;
+    tb_open(&tb, &cfg);
+    memset(d, 0, sizeof(d));
+    for (f = 1; f <= 20; f++) {
+        d[0].x = 280.0f + 2.0f * (float)f;
+        d[0].y = 190.0f;
+        d[0].w = 40.0f;
+        d[0].h = 100.0f;
+        d[0].confidence = 0.9f;
+        tb_step(&tb, d, 1, f, &res);
+    }
+    assert_int_equal(res.n_tracks, 1);
+    id = res.tracks[0].id;
+    /* frame 21: its own detection where it is heading, weak; the stranger's
+     * to the left */
+    d[0].x = 280.0f + 2.0f * 21.0f;
+    d[0].confidence = 0.05f;
+    d[1] = d[0];
+    d[1].x -= 26.0f;
+    d[1].confidence = 0.78f;
+    tb_step(&tb, d, 2, 21, &res);
+    k = find_track(&res, id);
+    assert_non_null(k);
+    *took = k->det_index;
+    /* frame 22: both detected well */
+    d[0].x += 2.0f;
+    d[0].confidence = 0.9f;
+    d[1].confidence = 0.9f;
+    tb_step(&tb, d, 2, 22, &res);
+    k = find_track(&res, id);
+    *next = k ? k->det_index : -2;
+    tb_close(&tb);
+}
+
+static void test_weak_own_detection(void **state)
+{
+    int32_t took, next;
+    (void)state;
+    run_weak_own_detection(0.3f, &took, &next);
+    assert_int_equal(took, -1); /* coasted */
+    assert_int_equal(next, 0);  /* its own person again */
+    run_weak_own_detection(0.0f, &took, &next);
+    assert_int_equal(took, 1); /* eq.5 alone: the stranger */
+}
+
 /* ---- entering and leaving ----------------------------------------------------- */
 
 static void test_enter_leave_events(void **state)
@@ -1917,6 +1979,7 @@ int main(void)
         cmocka_unit_test_teardown(test_occlusion_same_id, teardown),
         cmocka_unit_test_teardown(test_occlusion_turning_walker, teardown),
         cmocka_unit_test_teardown(test_gone_too_long_new_id, teardown),
+        cmocka_unit_test_teardown(test_weak_own_detection, teardown),
         cmocka_unit_test_teardown(test_enter_leave_events, teardown),
         cmocka_unit_test_teardown(test_false_positives, teardown),
         cmocka_unit_test_teardown(test_max_detections, teardown),

@@ -102,6 +102,7 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, grid_inflate, "eq.11 epsilon: box inflation ratio on the grid, in [0,4]"),
     GTK_FIELD(F32, pair_radius, "lambda_D (eq.12): valid-pair radius as a multiple of the detection diagonal, (1,100]"),
     GTK_FIELD(F32, size_gate, "eq.12 valid pair only if the heights differ by at most this ratio (0: off)"),
+    GTK_FIELD(F32, min_match_iou, "a track matched last frame pairs only with detections overlapping its prediction by this IoU (0: off)"),
     // lifecycle
     GTK_FIELD(F32, birth_confidence, "unmatched detections below this do not start tracks"),
     GTK_FIELD(F32, report_penalty, "weak tracks are reported while penalty < this (0: never)"),
@@ -143,12 +144,11 @@ constexpr std::size_t field_size(FieldType t)
 static_assert(offsetof(gentrack_config, struct_size) == 0, "struct_size comes first");
 constexpr bool is_unlisted(std::size_t offset)
 {
-    return offset < sizeof(uint32_t) ||
-           (offset >= offsetof(gentrack_config, reserved_) && offset < offsetof(gentrack_config, reserved_) + 4);
+    return offset < sizeof(uint32_t);
 }
 constexpr bool table_covers_config()
 {
-    std::size_t total = 2 * sizeof(uint32_t); // struct_size, reserved_
+    std::size_t total = sizeof(uint32_t); // struct_size
     for (const ConfigField &a : kFields) {
         if (is_unlisted(a.offset) || a.offset + field_size(a.type) > sizeof(gentrack_config))
             return false;
@@ -497,7 +497,6 @@ void apply_config_file(const std::string &path, gentrack_config &cfg, bool valid
     const std::vector<std::string> lines = read_text_lines(path);
     gentrack_config next = cfg;
     next.struct_size = sizeof(gentrack_config); // this tool's header: files do not carry it
-    next.reserved_ = 0;
     for (std::size_t i = 0; i < lines.size(); i++) {
         const std::string prefix = path + ":" + std::to_string(i + 1) + ": ";
         const std::string_view text = trim(lines[i]);

@@ -111,8 +111,8 @@ typedef enum gentrack_status {
                                        [0,1], penalty_onset not in (1, 1000], neighbour_follow_cosine not in
                                        [-1,1], coast_min_speed not in [0, 1e6] */
     GENTRACK_ERR_CFG_GRID_INFLATE = 29,  /* eq.11: grid_inflate not in [0, 4] */
-    GENTRACK_ERR_CFG_MASK_RADIUS = 30,   /* eq.12: pair_radius not in (1, 100], or size_gate neither 0 nor in
-                                       [1, 100] */
+    GENTRACK_ERR_CFG_MASK_RADIUS = 30,   /* eq.12: pair_radius not in (1, 100], size_gate neither 0 nor in
+                                       [1, 100], or min_match_iou not in [0, 1] */
     GENTRACK_ERR_CFG_LIFECYCLE = 31,     /* birth_confidence / report_penalty not in [0,1], or report_coast_s
                                        not in [0, max_coast_s] */
     GENTRACK_ERR_CFG_ENTRANCES = 32,     /* n_entrances > GENTRACK_MAX_ENTRANCES or an area is not finite */
@@ -295,6 +295,9 @@ typedef struct gentrack_config {
                                    diagonal, (1, 100] */
     float size_gate;            /* a pair is valid only when the larger of the predicted and the detected
                                    height is at most size_gate times the smaller (0: no size test) */
+    float min_match_iou;        /* a track matched in the previous frame pairs only with detections whose
+                                   IoU with its prediction is at least this (SORT's iou_threshold; coasting
+                                   tracks are not held to it; 0: the paper's mask, eq.12 alone) */
 
     /* lifecycle */
     float birth_confidence;     /* unmatched detections below this do not start tracks */
@@ -324,7 +327,6 @@ typedef struct gentrack_config {
                                    id would pass 2^32 - 1, births stop (counters.ids_exhausted): ids
                                    are never reused */
 
-    uint32_t reserved_;         /* 0 (gentrack_config_default); keeps seed 8-byte aligned */
     uint32_t n_entrances;       /* entrance areas in use (<= GENTRACK_MAX_ENTRANCES) */
     gentrack_rect entrances[GENTRACK_MAX_ENTRANCES];
 

@@ -236,7 +236,7 @@ void fuzz_config_file(std::string_view text, bool validate)
     }
     if (validate)
         CHECK(gentrack_config_validate(&cfg) == GENTRACK_OK);
-    CHECK(cfg.struct_size == sizeof(gentrack_config) && cfg.reserved_ == 0);
+    CHECK(cfg.struct_size == sizeof(gentrack_config));
     // f32 values that are not finite are refused ("bad value"), converted
     // 0.1 keys too
     CHECK(floats_finite(cfg));

@@ -241,6 +241,7 @@ static const weight_field weights[] = {
     WF(grid_inflate, 0.0f, 4.0f),
     WF(pair_radius, 1.0f, 100.0f),
     WF(size_gate, 1.0f, 100.0f),
+    WF(min_match_iou, 0.0f, 1.0f),
     WF(birth_confidence, 0.0f, 1.0f),
     WF(report_penalty, 0.0f, 1.0f),
     WF(appearance_weight, 0.0f, 1.0f),

@@ -111,7 +111,7 @@ void test_table(void **state)
 {
     (void)state;
     const auto &fields = gtk::config_fields();
-    assert_int_equal(fields.size(), 23 + 48 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
+    assert_int_equal(fields.size(), 23 + 49 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
     std::set<std::string> names;
     std::vector<int> covered(sizeof(gentrack_config), 0);
     for (const gtk::ConfigField &f : fields) {
@@ -122,12 +122,9 @@ void test_table(void **state)
         for (std::size_t i = 0; i < size_of(f.type); i++)
             covered[f.offset + i]++;
     }
-    /* every byte but struct_size's and reserved_'s, which gentrack_config_default sets */
-    for (std::size_t i = 0; i < covered.size(); i++) {
-        const bool unlisted = i < sizeof(uint32_t) || (i >= offsetof(gentrack_config, reserved_) &&
-                                                       i < offsetof(gentrack_config, reserved_) + 4);
-        assert_int_equal(covered[i], unlisted ? 0 : 1);
-    }
+    /* every byte but struct_size's, which gentrack_config_default sets */
+    for (std::size_t i = 0; i < covered.size(); i++)
+        assert_int_equal(covered[i], i < sizeof(uint32_t) ? 0 : 1);
     auto offset_of = [&](const char *name) -> std::size_t {
         for (const gtk::ConfigField &f : fields)
             if (std::strcmp(f.name, name) == 0)
