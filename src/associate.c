@@ -43,8 +43,15 @@ static int track_takes_part(const gentrack_tracks *tr, uint32_t coast_frames, ui
  * track's prediction drifts, so eq.12 alone decides for it. */
 static int overlap_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_box *det)
 {
-    return !(cfg->min_match_iou > 0.0f) || tr->lost[t] > 0.0f ||
-           gentrack_box_iou(&tr->pred[t], det) >= cfg->min_match_iou;
+    const gentrack_box *p = &tr->pred[t];
+    if (!(cfg->min_match_iou > 0.0f) || tr->lost[t] > 0.0f)
+        return 1;
+    /* most pairs do not touch at all: IoU 0, refused without the division
+     * (both boxes are finite here: a prediction that takes part is valid,
+     * detections were validated on intake) */
+    if (2.0f * fabsf(det->u - p->u) >= det->w + p->w || 2.0f * fabsf(det->v - p->v) >= det->h + p->h)
+        return 0;
+    return gentrack_box_iou(p, det) >= cfg->min_match_iou;
 }
 
 /* eq.12 for track t and detection k of a track that takes part, r the
@@ -53,8 +60,8 @@ static int overlap_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uin
 static int pair_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_dets *d,
                    uint32_t k, float r)
 {
-    return (cfg->match_across_classes || tr->cls[t] == d->cls[k]) &&
-           gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], r) && overlap_ok(cfg, tr, t, &d->box[k]);
+    return (cfg->match_across_classes || tr->cls[t] == d->cls[k]) && overlap_ok(cfg, tr, t, &d->box[k]) &&
+           gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], r);
 }
 
 static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
