@@ -86,6 +86,8 @@ static void match_costs(const gentrack_config *cfg, const gentrack_particles *p,
 {
     const uint32_t A = cfg->descriptor_len;
     uint32_t i;
+    if (n == 0)
+        return;
     gentrack_pair_costs(cfg, p, t, d->box, d->conf, idx, n, tr->pen[t], out);
     if (A == 0 || !(cfg->appearance_weight > 0.0f) || !tr->has_ref[t])
         return;
@@ -343,6 +345,47 @@ void gentrack_associate_clustered(const gentrack_config *cfg, gentrack_tracks *t
 }
 #endif
 
+/* Is pair e of a cluster (its detection kept there) one the solver may
+ * take: finite and not above the ceiling (NaN is neither). */
+static int pair_allowed_in(const gentrack_assoc_scratch *sc, const uint32_t *cols, const gentrack_pair *pe,
+                           uint32_t c, float ceiling)
+{
+    return sc->keep[cols[pe->col]] == c && pe->cost <= ceiling && pe->cost >= -FLT_MAX;
+}
+
+/*
+ * The shortcut for a cluster whose allowed pairs are all isolated: each the
+ * only allowed pair of its track and of its detection, and below the ceiling
+ * (strictly, so no tie with leaving both unmatched). The optimal assignment
+ * then takes exactly those pairs, as the solver would, and the solver is not
+ * run. With min_match_iou most clusters are like this. 1 when it assigned
+ * the cluster; 0 leaves it to the solver. rows[] and cols[] of the scratch
+ * (global mode's) count the allowed pairs per local track and detection.
+ */
+static int assign_isolated(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
+                           gentrack_assoc_scratch *sc, const uint32_t *rows, const uint32_t *cols, uint32_t nr,
+                           uint32_t nc, const gentrack_pair *pr, uint32_t np, uint32_t c)
+{
+    const float ceiling = cfg->cost_ceiling;
+    uint32_t i, e;
+    for (i = 0; i < nr; i++)
+        sc->rows[i] = 0;
+    for (i = 0; i < nc; i++)
+        sc->cols[i] = 0;
+    for (e = 0; e < np; e++)
+        if (pair_allowed_in(sc, cols, &pr[e], c, ceiling)) {
+            if (!(pr[e].cost < ceiling) || sc->rows[pr[e].row]++ > 0 || sc->cols[pr[e].col]++ > 0)
+                return 0;
+        }
+    for (e = 0; e < np; e++)
+        if (pair_allowed_in(sc, cols, &pr[e], c, ceiling)) {
+            const uint32_t t = rows[pr[e].row], k = cols[pr[e].col];
+            tr->det[t] = (int32_t)k;
+            d->track[k] = (int32_t)t;
+        }
+    return 1;
+}
+
 void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
                                gentrack_clusters *cl, gentrack_assoc_scratch *sc, gentrack_counters *ctr)
 {
@@ -380,16 +423,18 @@ void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, 
         }
         if (np == 0 || kept == 0)
             continue;
-        for (i = 0; i < nr * nc; i++)
-            sc->cost[i] = INFINITY;
-        for (e = 0; e < np; e++)
-            if (sc->keep[cols[pr[e].col]] == c)
-                sc->cost[(size_t)pr[e].row * nc + pr[e].col] = pr[e].cost;
         ctr->problems++;
         if (nr > ctr->largest_problem)
             ctr->largest_problem = nr;
         if (nc > ctr->largest_problem)
             ctr->largest_problem = nc;
+        if (assign_isolated(cfg, tr, d, sc, rows, cols, nr, nc, pr, np, c))
+            continue;
+        for (i = 0; i < nr * nc; i++)
+            sc->cost[i] = INFINITY;
+        for (e = 0; e < np; e++)
+            if (sc->keep[cols[pr[e].col]] == c)
+                sc->cost[(size_t)pr[e].row * nc + pr[e].col] = pr[e].cost;
         if (gentrack_assign_solve(sc->cost, NULL, nr, nc, nc, cfg->cost_ceiling, sc->ws, sc->ws_size,
                                   sc->row_to_col, NULL, &res) != GENTRACK_OK)
             continue; /* unreachable: nr, nc <= K */
