@@ -215,6 +215,26 @@ static void order_by_cells(gentrack_clusters *c, uint32_t T)
     c->max_cells_w = w;
 }
 
+/* Tracks sorted by group key, stably (the key order is the cluster order):
+ * a counting sort over the groups' keys, first_part[] counting (it is
+ * cleared for its own use next). */
+static void sort_by_group(gentrack_clusters *c, uint32_t T, uint32_t groups)
+{
+    uint32_t *count = c->first_part;
+    uint32_t g, t, at = 0;
+    for (g = 0; g < groups; g++)
+        count[g] = 0;
+    for (t = 0; t < T; t++)
+        count[c->key[t]]++;
+    for (g = 0; g < groups; g++) {
+        const uint32_t n = count[g];
+        count[g] = at;
+        at += n;
+    }
+    for (t = 0; t < T; t++)
+        c->trk_idx[count[c->key[t]]++] = t;
+}
+
 /*
  * The grid labels a detection's cells dr meet, smallest first, at most
  * GENTRACK_MAX_DET_CLUSTERS (*trunc when there were more). The occupied
@@ -299,12 +319,7 @@ void gentrack_cluster_build(const gentrack_config *cfg, gentrack_grid *grid, con
         }
     }
     groups = region ? tiles : L + orphans;
-    /* tracks sorted by group key, stably (the key order is the cluster order) */
-    for (t = 0; t < T; t++) {
-        c->trk_idx[t] = t;
-        coord[t] = (float)c->key[t];
-    }
-    gentrack_sort_by_key(c->trk_idx, T, coord);
+    sort_by_group(c, T, groups);
 
     for (i = 0; i < groups; i++) {
         c->n_parts[i] = 0;

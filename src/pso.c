@@ -2,6 +2,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 #include "sample.h"
 #include "sort.h"
@@ -298,10 +299,20 @@ static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
 {
     const gentrack_particles *p = c->p;
     const uint32_t S = p->per_target, base = gentrack_swarm_base(p, t);
+    const float *f = p->bfit + base;
+    float best = f[0];
     uint32_t s, b = base;
+    /* the first particle with the highest fitness, as a scan keeping the
+     * strictly better would find it, in two loops that vectorise: the
+     * maximum (NaN never replaces it, nor starts above it: then no s
+     * matches and the first particle stays), then its first index */
     for (s = 1; s < S; s++)
-        if (p->bfit[base + s] > p->bfit[b])
+        best = f[s] > best ? f[s] : best;
+    for (s = 0; s < S; s++)
+        if (f[s] == best) {
             b = base + s;
+            break;
+        }
     c->tr->gbest[t].u = p->bx[0][b];
     c->tr->gbest[t].v = p->bx[1][b];
     c->tr->gbest[t].w = p->bx[2][b];
@@ -324,12 +335,11 @@ static void swarm_start(gentrack_particles *p, uint32_t t)
     int k;
     for (k = 0; k < 4; k++) {
         const float *x = p->x[k] + i0;
-        float *bx = p->bx[k] + w0, *px = p->prev_x[k] + w0, *vx = p->vx[k] + w0;
-        for (s = 0; s < S; s++) {
-            bx[s] = x[s];
-            px[s] = x[s];
+        float *vx = p->vx[k] + w0;
+        memcpy(p->bx[k] + w0, x, S * sizeof(float));
+        memcpy(p->prev_x[k] + w0, x, S * sizeof(float));
+        for (s = 0; s < S; s++)
             vx[s] = 0.0f;
-        }
     }
 }
 
