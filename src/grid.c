@@ -79,6 +79,26 @@ static inline uint32_t next_set(const row_scan *r, uint32_t x)
     return (i << 5) + ctz32(w);
 }
 
+/* First set cell in [x, hi] (hi < cols), or cols when there is none: the
+ * scan stops at hi's word instead of running to the end of the row. */
+static inline uint32_t next_set_within(const row_scan *r, uint32_t x, uint32_t hi)
+{
+    const uint32_t last = hi >> 5;
+    uint32_t i, w;
+
+    if (x > hi)
+        return r->cols;
+    i = x >> 5;
+    w = scan_word(r, i) & (uint32_t)(ALL_ONES << (x & 31u));
+    while (w == 0) {
+        if (++i > last)
+            return r->cols;
+        w = scan_word(r, i);
+    }
+    x = (i << 5) + ctz32(w);
+    return x <= hi ? x : r->cols;
+}
+
 /* First clear cell >= x (x < cols); cols when the run reaches the edge. The
  * masked padding reads as clear, so the result never exceeds cols. */
 static inline uint32_t next_clear(const row_scan *r, uint32_t x)
@@ -370,7 +390,7 @@ uint32_t gentrack_grid_label(gentrack_grid *g)
                 const uint16_t *lprev = labels + (size_t)((y - 1u) >> 1) * bc;
                 lo = a ? a - 1u : 0u;
                 hi = e < cols ? e : cols - 1u;
-                for (s = next_set(&prev, lo); s <= hi; s = next_set(&prev, pe)) {
+                for (s = next_set_within(&prev, lo, hi); s <= hi; s = next_set_within(&prev, pe, hi)) {
                     uint32_t r;
                     pe = next_clear(&prev, s);
                     r = uf_find(parent, lprev[(pe - 1u) >> 1]);
