@@ -5,6 +5,7 @@
 
 #include "assign.h"
 #include "cost.h"
+#include "switches.h"
 #include "update.h"
 
 static uint32_t uf_find(uint32_t *uf, uint32_t x)
@@ -89,7 +90,7 @@ static void match_costs(const gentrack_config *cfg, const gentrack_particles *p,
     if (n == 0)
         return;
     gentrack_pair_costs(cfg, p, t, d->box, d->conf, idx, n, tr->pen[t], out);
-    if (A == 0 || !(cfg->appearance_weight > 0.0f) || !tr->has_ref[t])
+    if (!GENTRACK_HAS_APPEARANCE || A == 0 || !(cfg->appearance_weight > 0.0f) || !tr->has_ref[t])
         return;
     for (i = 0; i < n; i++)
         if (d->has_desc[idx[i]])

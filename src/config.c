@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "gentrack/gentrack.h"
+#include "switches.h"
 #include "grid.h"
 
 void gentrack_config_default(gentrack_config *cfg)
@@ -97,7 +98,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->match_across_classes = 0;
     cfg->id_base = 1;
     cfg->id_stride = 1;
-    cfg->group_min_tracks = 2;
+    cfg->group_min_tracks = GENTRACK_HAS_GROUPS ? 2u : 0u; /* a build without groups refuses > 0 */
     cfg->seed = 0x9e3779b97f4a7c15ull;
 }
 
@@ -128,6 +129,17 @@ static int in_range_u32(uint32_t x, uint32_t lo, uint32_t hi)
 static int in_range_f(float x, float lo, float hi)
 {
     return isfinite(x) && x >= lo && x <= hi;
+}
+
+/* GENTRACK_ERR_UNSUPPORTED when a valid configuration needs a feature this
+ * build left out (src/switches.h). */
+static gentrack_status features_present(const gentrack_config *cfg)
+{
+    if ((!GENTRACK_HAS_APPEARANCE && cfg->descriptor_len > 0) ||
+        (!GENTRACK_HAS_GROUPS && cfg->group_min_tracks > 0) ||
+        (!GENTRACK_HAS_GLOBAL_ASSOC && cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL))
+        return GENTRACK_ERR_UNSUPPORTED;
+    return GENTRACK_OK;
 }
 
 gentrack_status gentrack_config_validate(const gentrack_config *cfg)
@@ -227,7 +239,7 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
     }
     if (cfg->id_base == 0 || cfg->id_stride == 0)
         return GENTRACK_ERR_CFG_IDS;
-    return GENTRACK_OK;
+    return features_present(cfg);
 }
 
 uint32_t gentrack_solver_side(const gentrack_config *cfg)

@@ -44,6 +44,10 @@ endif
 if not get_option('status_strings')
   gentrack_c_args += '-DGENTRACK_NO_STATUS_STRINGS=1'
 endif
+# Features firmware can leave out (src/switches.h, docs/porting.md).
+foreach f : get_option('leave_out')
+  gentrack_c_args += '-DGENTRACK_NO_@0@=1'.format(f.to_upper())
+endforeach
 
 # Bare-metal targets have no shared libraries (and want no -fPIC).
 lib_kind = host_machine.system() == 'none' ? 'static' : get_option('default_library')

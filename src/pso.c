@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "switches.h"
 #include "sample.h"
 #include "sort.h"
 
@@ -277,7 +278,7 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
         fh[s] *= lm;
         fp[s] *= lm;
     }
-    if (c->fitness_appearance_weight > 0.0f)
+    if (GENTRACK_HAS_APPEARANCE && c->fitness_appearance_weight > 0.0f)
         appearance_chunk(c, t, i0, m, fh, fp);
     social_chunk(c, t, &pos, m, kc, f); /* f_PSO^i first, in f: less stack */
     for (s = 0; s < m; s++)

@@ -1,5 +1,7 @@
 #include "gentrack/gentrack.h"
 
+#include "switches.h"
+
 #define GENTRACK_STR2(x) #x
 #define GENTRACK_STR(x) GENTRACK_STR2(x)
 
@@ -12,6 +14,14 @@ const char *gentrack_version(void)
 uint32_t gentrack_version_number(void)
 {
     return GENTRACK_VERSION_NUMBER;
+}
+
+uint32_t gentrack_features(void)
+{
+    return (GENTRACK_HAS_APPEARANCE ? GENTRACK_FEATURE_APPEARANCE : 0u) |
+           (GENTRACK_HAS_GROUPS ? GENTRACK_FEATURE_GROUPS : 0u) | (GENTRACK_HAS_CAMERA ? GENTRACK_FEATURE_CAMERA : 0u) |
+           (GENTRACK_HAS_GLOBAL_ASSOC ? GENTRACK_FEATURE_GLOBAL_ASSOC : 0u) |
+           (GENTRACK_HAS_STATUS_STRINGS ? GENTRACK_FEATURE_STATUS_STRINGS : 0u);
 }
 
 #ifdef GENTRACK_NO_STATUS_STRINGS
@@ -95,6 +105,8 @@ const char *gentrack_strerror(gentrack_status status)
     case GENTRACK_ERR_CFG_LAYOUT:
         return "config: changes a capacity, the image or grid size, the solver side, global vs cluster "
                "association or the ids, which a live tracker cannot";
+    case GENTRACK_ERR_UNSUPPORTED:
+        return "the library was built without the feature this needs (see gentrack_features())";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";

@@ -10,6 +10,7 @@
 #include "camera.h"
 #include "cost.h"
 #include "detections.h"
+#include "switches.h"
 #include "pso.h"
 #include "sample.h"
 #include "update.h"
@@ -465,6 +466,8 @@ gentrack_status gentrack_set_appearance(gentrack_tracker *trk, gentrack_describe
         return GENTRACK_ERR_NULL;
     if (trk->magic != GENTRACK_MAGIC)
         return GENTRACK_ERR_CORRUPT;
+    if (fn && !GENTRACK_HAS_APPEARANCE)
+        return GENTRACK_ERR_UNSUPPORTED;
     if (fn && trk->cfg.descriptor_len == 0)
         return GENTRACK_ERR_BAD_ARGUMENT;
     trk->describe = fn;
@@ -678,7 +681,7 @@ static int detection_descriptors(gentrack_tracker *trk, const float *descriptors
     const gentrack_config *cfg = &trk->cfg;
     const int wanted = cfg->fitness_appearance_weight > 0.0f || cfg->appearance_weight > 0.0f || cfg->reid_s > 0.0f;
     *failed = 0;
-    if (cfg->descriptor_len == 0 || trk->dets.n == 0)
+    if (!GENTRACK_HAS_APPEARANCE || cfg->descriptor_len == 0 || trk->dets.n == 0)
         return 0;
     if (descriptors) {
         gentrack_dets_set_descriptors(&trk->dets, descriptors, cfg->descriptor_len);
@@ -776,6 +779,8 @@ static gentrack_status frame_valid(const gentrack_tracker *trk, const gentrack_f
         return GENTRACK_ERR_BAD_ARGUMENT;
     if (f->descriptors && trk->cfg.descriptor_len == 0)
         return GENTRACK_ERR_BAD_ARGUMENT;
+    if (!GENTRACK_HAS_CAMERA && f->camera.kind != GENTRACK_CAMERA_NONE)
+        return GENTRACK_ERR_UNSUPPORTED;
     if (!gentrack_camera_valid(&f->camera, 0.5f * (float)trk->cfg.image_width, 0.5f * (float)trk->cfg.image_height))
         return GENTRACK_ERR_BAD_ARGUMENT;
     return GENTRACK_OK;
@@ -817,13 +822,14 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     ctr.detections_in = n_dets;
     gentrack_stopwatch_start(&sw, trk->clock, trk->clock_user, out->stage_ticks);
     trk->steps = step_frames(trk, f, &ctr);
-    ctr.camera_skipped = gentrack_camera_apply(&f->camera, &trk->tracks, cfg->history_len);
+    if (GENTRACK_HAS_CAMERA)
+        ctr.camera_skipped = gentrack_camera_apply(&f->camera, &trk->tracks, cfg->history_len);
 
     gentrack_dets_ingest(&trk->dets, dets, n_dets, trk->det_heap, &ctr.detections_rejected,
                          &ctr.detections_dropped);
     det_app = detection_descriptors(trk, descriptors, &ctr, &failed);
     /* eq.3's f_s needs the callback for the particles */
-    pso_app = trk->describe != NULL && cfg->descriptor_len > 0 && cfg->fitness_appearance_weight > 0.0f && !failed;
+    pso_app = GENTRACK_HAS_APPEARANCE && trk->describe != NULL && cfg->descriptor_len > 0 && cfg->fitness_appearance_weight > 0.0f && !failed;
     gentrack_lap(&sw, GENTRACK_STAGE_INGEST);
 
     predict(trk);
@@ -838,7 +844,7 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     }
     gentrack_lap(&sw, GENTRACK_STAGE_PSO);
 
-    if (cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL) {
+    if (GENTRACK_HAS_GLOBAL_ASSOC && cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL) {
         gentrack_associate_global(cfg, &trk->tracks, &trk->particles, &trk->dets, &trk->assoc, &ctr, &sw);
         gentrack_lap(&sw, GENTRACK_STAGE_COST); /* the mask work after the last component */
     } else {
@@ -851,7 +857,7 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
         gentrack_associate_assign(cfg, &trk->tracks, &trk->dets, &trk->clusters, &trk->assoc, &ctr);
         n_clusters = trk->clusters.n;
     }
-    if (det_app && cfg->appearance_weight > 0.0f)
+    if (GENTRACK_HAS_APPEARANCE && det_app && cfg->appearance_weight > 0.0f)
         gentrack_associate_leftovers(cfg, &trk->tracks, &trk->particles, &trk->dets, trk->assoc.det_r, &ctr);
     gentrack_lap(&sw, GENTRACK_STAGE_ASSIGN);
 
@@ -878,7 +884,7 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     }
     out->dt_s = trk->steps / cfg->frame_rate;
     write_result(trk, frame, uc.n_events, out);
-    if (cfg->assoc_mode != GENTRACK_ASSOC_GLOBAL) {
+    if (GENTRACK_HAS_GROUPS && cfg->assoc_mode != GENTRACK_ASSOC_GLOBAL) {
         out->n_group_events = gentrack_groups_update(cfg, &trk->tracks, &trk->clusters, &trk->groups,
                                                      trk->out_group_events, trk->group_event_cap, &ctr);
         out->group_events = out->n_group_events > 0 ? trk->out_group_events : NULL;

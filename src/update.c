@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "switches.h"
 #include "pso.h"
 #include "sample.h"
 #include "sort.h"
@@ -140,7 +141,7 @@ static void adopt_descriptor(gentrack_update_ctx *c, uint32_t t, uint32_t k, int
     uint32_t a;
     /* checked before any pointer arithmetic: without appearance both
      * arrays are NULL, and NULL + 0 is undefined in C */
-    if (A == 0 || !c->d->has_desc[k])
+    if (!GENTRACK_HAS_APPEARANCE || A == 0 || !c->d->has_desc[k])
         return;
     ref = &c->tr->ref_desc[(size_t)t * A];
     dd = &c->d->desc[(size_t)k * A];
@@ -323,7 +324,7 @@ static void reidentify(gentrack_update_ctx *c)
 {
     gentrack_tracks *tr = c->tr;
     uint32_t t, k;
-    if (c->reid_frames == 0 || c->desc_len == 0)
+    if (!GENTRACK_HAS_APPEARANCE || c->reid_frames == 0 || c->desc_len == 0)
         return;
     while (best_reid(c, &t, &k)) {
         tr->det[t] = (int32_t)k;

@@ -28,6 +28,24 @@ unit_tests = {
 }
 
 test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meson.project_version())]
+
+# What the build left out (src/switches.h), as GENTRACK_FEATURE_* bits: the
+# features suite checks gentrack_features() and GENTRACK_ERR_UNSUPPORTED
+# against it. The other suites exercise every feature, so a build that
+# leaves some out runs the features suite alone.
+feature_bits = {'appearance' : 1, 'groups' : 2, 'camera' : 4, 'global_assoc' : 8}
+left_out = get_option('status_strings') ? 0 : 16
+foreach f : get_option('leave_out')
+  left_out += feature_bits[f]
+endforeach
+exe = executable('test_features', 'test_features.c',
+  dependencies : [gentrack_dep, cmocka_dep],
+  c_args : test_c_args + ['-DGENTRACK_EXPECT_LEFT_OUT=@0@u'.format(left_out)])
+test('features', exe, suite : 'unit', timeout : 300)
+if get_option('leave_out').length() > 0
+  subdir_done()
+endif
+
 foreach name, src : unit_tests
   exe = executable('test_' + name, src,
     dependencies : [gentrack_internal_dep, cmocka_dep],

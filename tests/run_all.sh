@@ -15,7 +15,9 @@
 #      checksums must equal the host build's; stack per public call (measured
 #      on the target and from the static call graph) within 1 KiB, code within
 #      its regression ceiling (the 28 KiB target reported), instructions per
-#      step reported.
+#      step reported; then the firmware profile (features left out, see
+#      docs/porting.md): its features suite on the host, its example's
+#      checksums equal to the full build's, its linked code within 28 KiB.
 # Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
 # on the first failure; the last line counts the tests.
 set -eu
@@ -43,6 +45,26 @@ run_suite() { # dir [setup] [meson test args...]
         meson test -C "$d" --print-errorlogs "$@" || { count "$d"; summary; exit 1; }
         count "$d"
     fi
+}
+
+linked_sizes() { # linker map: the library's code, its data+bss, libc's code, the app's code, data+bss
+    # the input sections from libgentrack.a (text and rodata are code, in flash)
+    awk 'function hex(s,  i, v) { v = 0; s = tolower(s); sub(/^0x/, "", s)
+                 for (i = 1; i <= length(s); i++) v = v * 16 + index("0123456789abcdef", substr(s, i, 1)) - 1
+                 return v }
+             function add(sec, size, file,  kind, who) {
+                 if (sec ~ /^\.(text|rodata|ARM\.ex)/) kind = "code"; else if (sec ~ /^\.data/) kind = "data"
+                 else if (sec ~ /^(\.bss|COMMON)/) kind = "bss"; else return
+                 who = file ~ /libgentrack\.a\(/ ? "lib" : (file ~ /\/lib[a-z_]*\.a\(/ ? "libc" : "app")
+                 sum[who "," kind] += hex(size) }
+             /^Linker script and memory map/ { on = 1; next }
+             !on { next }
+             /^ [.A-Za-z_][^ ]*$/ { sec = $1; next }
+             /^ [.A-Za-z_][^ ]* +0x[0-9a-f]+ +0x[0-9a-f]+ +[^ ]/ { add($1, $3, $4); sec = ""; next }
+             sec != "" && /^ +0x[0-9a-f]+ +0x[0-9a-f]+ +[^ ]/ { add(sec, $2, $3) }
+             { sec = "" }
+             END { printf "%d %d %d %d %d\n", sum["lib,code"], sum["lib,data"] + sum["lib,bss"], sum["libc,code"],
+                   sum["app,code"], sum["app,data"] + sum["app,bss"] }' "$1"
 }
 
 summary() { printf '\ngentrack: %d passed, %d failed, %d skipped\n' "$passed" "$failed" "$skipped"; }
@@ -212,10 +234,11 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     # Budgets (GENTRACK_STACK_BUDGET / GENTRACK_CODE_BUDGET /
     # GENTRACK_CODE_CEILING change them): STACK_BUDGET, the stack of every
     # public call measured on the target, fails the run. CODE_BUDGET (28 KiB)
-    # is issue 11's target for the code, set when the library was 0.1; the 0.2
-    # API is over it, so it is reported, and CODE_CEILING, a regression
-    # ceiling about 5% above today's size, fails the run
-    # (GENTRACK_ENFORCE_BUDGETS=1 makes CODE_BUDGET fail too).
+    # is issue 11's target for the code: the firmware profile below must fit
+    # it (a failure); the full library, with the whole 0.2 API, is reported
+    # against it, and CODE_CEILING, a regression ceiling about 5% above its
+    # size, fails the run (GENTRACK_ENFORCE_BUDGETS=1 makes CODE_BUDGET fail
+    # for the full library too).
     STACK_BUDGET=${GENTRACK_STACK_BUDGET:-1024}
     CODE_BUDGET=${GENTRACK_CODE_BUDGET:-28672}
     CODE_CEILING=${GENTRACK_CODE_CEILING:-40960}
@@ -252,24 +275,8 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
             failed=$((failed + 1)); summary; exit 1
         fi
         over=0
-        # library code linked into the example: the input sections from
-        # libgentrack.a in the linker map (text and rodata are code, in flash)
-        awk 'function hex(s,  i, v) { v = 0; s = tolower(s); sub(/^0x/, "", s)
-                 for (i = 1; i <= length(s); i++) v = v * 16 + index("0123456789abcdef", substr(s, i, 1)) - 1
-                 return v }
-             function add(sec, size, file,  kind, who) {
-                 if (sec ~ /^\.(text|rodata|ARM\.ex)/) kind = "code"; else if (sec ~ /^\.data/) kind = "data"
-                 else if (sec ~ /^(\.bss|COMMON)/) kind = "bss"; else return
-                 who = file ~ /libgentrack\.a\(/ ? "lib" : (file ~ /\/lib[a-z_]*\.a\(/ ? "libc" : "app")
-                 sum[who "," kind] += hex(size) }
-             /^Linker script and memory map/ { on = 1; next }
-             !on { next }
-             /^ [.A-Za-z_][^ ]*$/ { sec = $1; next }
-             /^ [.A-Za-z_][^ ]* +0x[0-9a-f]+ +0x[0-9a-f]+ +[^ ]/ { add($1, $3, $4); sec = ""; next }
-             sec != "" && /^ +0x[0-9a-f]+ +0x[0-9a-f]+ +[^ ]/ { add(sec, $2, $3) }
-             { sec = "" }
-             END { printf "%d %d %d %d %d\n", sum["lib,code"], sum["lib,data"] + sum["lib,bss"], sum["libc,code"],
-                   sum["app,code"], sum["app,data"] + sum["app,bss"] }' "$m7/gentrack-m7.map" >"$m7/linked.txt"
+        # library code linked into the example
+        linked_sizes "$m7/gentrack-m7.map" >"$m7/linked.txt"
         read -r lib_code lib_ram libc_code app_code app_ram <"$m7/linked.txt"
         whole=$(arm-none-eabi-size -t "$root/arm/src/libgentrack.a" | tail -n 1 | awk '{print $1}')
         echo "Cortex-M7 code size (bytes): libgentrack.a $whole in all; linked into the example:" \
@@ -313,6 +320,42 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
             fi
             echo "over a Cortex-M7 budget: reported only for now (GENTRACK_ENFORCE_BUDGETS=1 fails on it)"
         fi
+
+        # The firmware profile (docs/porting.md, "Leaving features out"): the
+        # library without appearance, groups, camera motion, global
+        # association and status strings. Its example must give the full
+        # build's checksums (none of those changes the ids or boxes of this
+        # motion-only, clustered scene), its features suite must pass on the
+        # host, and the library code the example links must fit CODE_BUDGET:
+        # both hard failures.
+        fw="-Dstatus_strings=false -Dleave_out=appearance,groups,camera,global_assoc"
+        # shellcheck disable=SC2086
+        setup "$root/arm-fw" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
+            -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true $fw
+        ninja -C "$root/arm-fw"
+        # shellcheck disable=SC2086
+        setup "$root/fw" -Dbuildtype=release -Dtests=enabled -Dtools=disabled -Dexamples=enabled $fw
+        ninja -C "$root/fw"
+        run_suite "$root/fw"
+        fwm7=$root/arm-fw/examples/cortex-m7
+        rc=0
+        timeout 300 qemu-system-arm -M mps2-an500 -nographic -semihosting -icount shift=0 \
+            -kernel "$fwm7/gentrack-m7.elf" </dev/null >"$fwm7/qemu-stdout.txt" 2>"$fwm7/target.txt" || rc=$?
+        grep -E '^(frame|total) ' "$fwm7/target.txt" >"$fwm7/target.crc" || true
+        if [ "$rc" -ne 0 ] || ! cmp -s "$fwm7/target.crc" "$m7/host.crc"; then
+            echo "FAIL: the firmware profile's Cortex-M7 example (status $rc) does not give the full build's checksums"
+            failed=$((failed + 1)); summary; exit 1
+        fi
+        linked_sizes "$fwm7/gentrack-m7.map" >"$fwm7/linked.txt"
+        read -r fw_code _ _ _ _ <"$fwm7/linked.txt"
+        echo "firmware profile ($fw): library code linked into the example $fw_code bytes," \
+            "$(grep '^insns_per_step' "$fwm7/target.txt"), the same checksums as the full build"
+        if [ "$fw_code" -gt "$CODE_BUDGET" ]; then
+            echo "FAIL: the firmware profile links $fw_code bytes of library code: above CODE_BUDGET=$CODE_BUDGET"
+            failed=$((failed + 1)); summary; exit 1
+        fi
+        echo "  within CODE_BUDGET=$CODE_BUDGET"
+        passed=$((passed + 1))
     else
         echo "qemu-system-arm not installed: skipped the Cortex-M7 example (run .ci/install-deps.sh)"
         skipped=$((skipped + 1))

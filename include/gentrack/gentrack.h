@@ -62,6 +62,18 @@ GENTRACK_API const char *gentrack_version(void);
 /* GENTRACK_VERSION_NUMBER of the library that is linked. */
 GENTRACK_API uint32_t gentrack_version_number(void);
 
+/* Features a build of the library may leave out (compile-time switches for
+ * firmware, docs/porting.md): gentrack_features() has the bit of each one the
+ * linked library has. A call or configuration that needs a missing one gets
+ * GENTRACK_ERR_UNSUPPORTED. */
+#define GENTRACK_FEATURE_APPEARANCE     0x01u /* descriptors, describe callback, appearance cost, re-identification */
+#define GENTRACK_FEATURE_GROUPS         0x02u /* groups of tracks (group_min_tracks > 0) */
+#define GENTRACK_FEATURE_CAMERA         0x04u /* camera motion in gentrack_frame */
+#define GENTRACK_FEATURE_GLOBAL_ASSOC   0x08u /* GENTRACK_ASSOC_GLOBAL */
+#define GENTRACK_FEATURE_STATUS_STRINGS 0x10u /* gentrack_strerror's sentences (else one generic string) */
+/* The GENTRACK_FEATURE_* bits of the linked library. Constant time, never fails. */
+GENTRACK_API uint32_t gentrack_features(void);
+
 /* ---- status codes -------------------------------------------------------- */
 
 /* Every fallible call returns one of these. Configuration errors name the
@@ -132,7 +144,9 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_LAYOUT = 41,      /* gentrack_set_config: the new config changes a capacity, the image
                                           or grid size, the solver side, global vs cluster association,
                                           or the id lattice */
-    GENTRACK_STATUS_COUNT_ = 42         /* not a status: number of codes */
+    GENTRACK_ERR_UNSUPPORTED = 42,     /* the library was built without the feature this call or
+                                          configuration needs (see gentrack_features()) */
+    GENTRACK_STATUS_COUNT_ = 43         /* not a status: number of codes */
 } gentrack_status;
 
 /* A short English sentence for a status; never NULL (unknown codes get a
