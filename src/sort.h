@@ -8,7 +8,8 @@
 /*
  * Sorts idx[0..n) by key[idx[i]] ascending, equal keys by index ascending,
  * so the order is total for non-NaN keys and does not depend on the input
- * order. Heapsort: in place, O(n log n), no recursion, no allocation. NaN
+ * order. In place, no recursion, no allocation: an insertion sort up to 64
+ * entries, heapsort (O(n log n)) above. NaN
  * keys give some order but break nothing; callers that care map them first.
  */
 void gentrack_sort_by_key(uint32_t *idx, uint32_t n, const float *key);

@@ -26,6 +26,7 @@
 #include "prng.h"
 #include "pso.h"
 #include "sample.h"
+#include "sort.h"
 #include "state.h"
 #include "update.h"
 #include "velocity.h"
@@ -1669,6 +1670,47 @@ static void test_entrance_penalty(void **state)
     assert_feq(gentrack_entrance_penalty(&cfg, 550.0f, 25.0f), 0.0f);
 }
 
+/* gentrack_sort_by_key: ascending keys, ties by index, whatever the input
+ * order, on both sides of its insertion-sort / heapsort switch (64): checked
+ * against qsort with the documented comparison, on random keys with many
+ * ties and infinities (fixed seed). */
+static const float *g_sort_key;
+static int sort_ref_cmp(const void *a, const void *b)
+{
+    const uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
+    if (g_sort_key[x] != g_sort_key[y])
+        return g_sort_key[x] < g_sort_key[y] ? -1 : 1;
+    return x < y ? -1 : (x > y);
+}
+
+static void test_sort_by_key(void **state)
+{
+    static float key[300];
+    static uint32_t got[300], want[300];
+    uint64_t r = 0x5eed;
+    uint32_t n, i, trial;
+    (void)state;
+    for (n = 0; n <= 300; n += (n < 70 ? 1u : 23u))
+        for (trial = 0; trial < 4; trial++) {
+            for (i = 0; i < n; i++) {
+                const uint64_t u = sm_next(&r);
+                key[i] = (u & 7u) == 0 ? INFINITY : (float)(u >> 40 & 15u) - 4.0f; /* ties */
+                got[i] = i;
+            }
+            /* the indices in a random order */
+            for (i = n; i > 1; i--) {
+                const uint32_t j = (uint32_t)(sm_next(&r) % i), t = got[i - 1];
+                got[i - 1] = got[j];
+                got[j] = t;
+            }
+            memcpy(want, got, n * sizeof(uint32_t));
+            gentrack_sort_by_key(got, n, key);
+            g_sort_key = key;
+            qsort(want, n, sizeof(uint32_t), sort_ref_cmp);
+            assert_memory_equal(got, want, n * sizeof(uint32_t));
+        }
+}
+
 static void test_median(void **state)
 {
     float one[1] = {7.0f};
@@ -2770,6 +2812,7 @@ int main(void)
         cmocka_unit_test(test_weak_delta),
         cmocka_unit_test(test_entrance_penalty),
         cmocka_unit_test(test_median),
+        cmocka_unit_test(test_sort_by_key),
         FX(test_update_matched),
         FX(test_update_unmatched_eq7),
         FX(test_update_trust_with_strong_neighbour),
