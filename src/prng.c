@@ -4,6 +4,10 @@
 #include <math.h>
 #include <stddef.h>
 
+#include <string.h>
+
+#include "state.h" /* GENTRACK_PARTICLE_KERNEL */
+
 #if defined(__SSE2__) && !defined(GENTRACK_NO_SIMD)
 #include <emmintrin.h>
 #endif
@@ -125,7 +129,43 @@ void gentrack_lanes_seed(gentrack_lanes *l, uint64_t seed, uint64_t stream)
  * SSE2 the eight lanes are two vectors per state word; otherwise plain
  * 32-bit code. Both compute the same integers and the same exact floats,
  * so results do not depend on the build. */
-#if defined(__SSE2__) && !defined(GENTRACK_NO_SIMD)
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(GENTRACK_NO_SIMD)
+/* x86-64 with GCC or clang: the eight lanes as one 256-bit vector of each
+ * state word (GCC vector extensions). The AVX2 clone does a step in one
+ * instruction per operation, the baseline one in two SSE2 instructions. */
+typedef uint32_t lanes_u32 __attribute__((vector_size(32)));
+typedef int32_t lanes_i32 __attribute__((vector_size(32)));
+typedef float lanes_f32 __attribute__((vector_size(32)));
+
+GENTRACK_PARTICLE_KERNEL static void lanes_fill(gentrack_lanes *l, float *out, uint32_t n, int sym)
+{
+    lanes_u32 a, b, c, d;
+    uint32_t i;
+    memcpy(&a, l->s[0], sizeof(a));
+    memcpy(&b, l->s[1], sizeof(b));
+    memcpy(&c, l->s[2], sizeof(c));
+    memcpy(&d, l->s[3], sizeof(d));
+    for (i = 0; i < n; i += GENTRACK_RNG_LANES) {
+        const lanes_u32 t = b << 9;
+        lanes_i32 k = (lanes_i32)((a + d) >> 8);
+        lanes_f32 f;
+        if (sym)
+            k = (k << 1) - 0xFFFFFF;
+        f = __builtin_convertvector(k, lanes_f32) * 0x1p-24f;
+        memcpy(&out[i], &f, sizeof(f));
+        c ^= a;
+        d ^= b;
+        b ^= c;
+        a ^= d;
+        c ^= t;
+        d = (d << 11) | (d >> 21);
+    }
+    memcpy(l->s[0], &a, sizeof(a));
+    memcpy(l->s[1], &b, sizeof(b));
+    memcpy(l->s[2], &c, sizeof(c));
+    memcpy(l->s[3], &d, sizeof(d));
+}
+#elif defined(__SSE2__) && !defined(GENTRACK_NO_SIMD)
 static __m128i lanes_out(__m128i sum, int sym)
 {
     const __m128i k = _mm_srli_epi32(sum, 8);
