@@ -99,6 +99,17 @@ static inline uint32_t next_set_within(const row_scan *r, uint32_t x, uint32_t h
     return x <= hi ? x : r->cols;
 }
 
+/* Whether two rows hold the same cells (padding included: rows that differ
+ * only there take the general path, which ignores it). */
+static int same_row(const row_scan *a, const row_scan *b)
+{
+    uint32_t i;
+    for (i = 0; i < a->nw; i++)
+        if (a->w[i] != b->w[i])
+            return 0;
+    return 1;
+}
+
 /* First clear cell >= x (x < cols); cols when the run reaches the edge. The
  * masked padding reads as clear, so the result never exceeds cols. */
 static inline uint32_t next_clear(const row_scan *r, uint32_t x)
@@ -382,6 +393,21 @@ uint32_t gentrack_grid_label(gentrack_grid *g)
         uint16_t *lrow = labels + (size_t)(y >> 1) * bc;
         cur.w = g->bits + (size_t)y * g->words_per_row;
         prev.w = cur.w - (y ? g->words_per_row : 0u);
+        if (y > 0 && same_row(&cur, &prev)) {
+            /* the inside of boxes: every run lies under the same run of the
+             * row above and touches no other (the cells beside both are
+             * clear), so it takes that run's label and merges nothing. In
+             * the same block row the entries are already there */
+            if (y & 1u)
+                continue;
+            for (x = 0; (a = next_set(&cur, x)) < cols; x = e + 1u) {
+                e = next_clear(&cur, a);
+                lrow[(e - 1u) >> 1] = (uint16_t)uf_find(parent, labels[(size_t)((y - 1u) >> 1) * bc + ((e - 1u) >> 1)]);
+                if (e >= cols)
+                    break;
+            }
+            continue;
+        }
         for (x = 0; (a = next_set(&cur, x)) < cols; x = e + 1u) {
             uint32_t lab = 0, lo, hi, s, pe;
             e = next_clear(&cur, a); /* run is [a, e - 1] */
