@@ -355,42 +355,89 @@ static int pair_allowed_in(const gentrack_assoc_scratch *sc, const uint32_t *col
 }
 
 /*
- * The shortcut for a cluster whose allowed pairs are all isolated: each the
- * only allowed pair of its track and of its detection, and below the ceiling
- * (strictly, so no tie with leaving both unmatched). The optimal assignment
- * then takes exactly those pairs, as the solver would, and the solver is not
- * run. With min_match_iou most clusters are like this. 1 when it assigned
- * the cluster; 0 leaves it to the solver. rows[] and cols[] of the scratch
- * (global mode's) count the allowed pairs per local track and detection.
+ * Isolated pairs need no solver: a pair that is the only allowed pair of its
+ * track and of its detection, and below the ceiling (strictly, so no tie
+ * with leaving both unmatched), is in every optimal assignment, and nothing
+ * else competes for either side. With min_match_iou most pairs are like
+ * this. Assigns them, and writes the local tracks and detections left for
+ * the solver (those with an allowed pair that is not isolated) as their
+ * position in the solver's problem, UINT32_MAX for the others: tracks in
+ * sub_row[] (scratch row_det), detections in sub_col[] (scratch row_pos);
+ * rowarg[] lists the problem's rows. Returns its rows and *n_cols its
+ * columns. rows[] and cols[] of the scratch count the allowed pairs.
  */
-static int assign_isolated(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
-                           gentrack_assoc_scratch *sc, const uint32_t *rows, const uint32_t *cols, uint32_t nr,
-                           uint32_t nc, const gentrack_pair *pr, uint32_t np, uint32_t c)
+static uint32_t assign_isolated(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
+                                gentrack_assoc_scratch *sc, const uint32_t *rows, const uint32_t *cols, uint32_t nr,
+                                uint32_t nc, const gentrack_pair *pr, uint32_t np, uint32_t c, uint32_t *n_cols)
 {
     const float ceiling = cfg->cost_ceiling;
-    uint32_t i, e;
-    for (i = 0; i < nr; i++)
-        sc->rows[i] = 0;
-    for (i = 0; i < nc; i++)
-        sc->cols[i] = 0;
+    uint32_t *cnt_r = sc->rows, *cnt_c = sc->cols, *sub_row = sc->row_det, *sub_col = sc->row_pos;
+    uint32_t i, e, n_sub = 0;
+    for (i = 0; i < nr; i++) {
+        cnt_r[i] = 0;
+        sub_row[i] = UINT32_MAX;
+    }
+    for (i = 0; i < nc; i++) {
+        cnt_c[i] = 0;
+        sub_col[i] = UINT32_MAX;
+    }
     for (e = 0; e < np; e++)
         if (pair_allowed_in(sc, cols, &pr[e], c, ceiling)) {
-            if (!(pr[e].cost < ceiling) || sc->rows[pr[e].row]++ > 0 || sc->cols[pr[e].col]++ > 0)
-                return 0;
+            cnt_r[pr[e].row]++;
+            cnt_c[pr[e].col]++;
         }
+    *n_cols = 0;
+    for (e = 0; e < np; e++) {
+        const uint32_t r = pr[e].row, k = pr[e].col;
+        if (!pair_allowed_in(sc, cols, &pr[e], c, ceiling))
+            continue;
+        if (cnt_r[r] == 1 && cnt_c[k] == 1 && pr[e].cost < ceiling) {
+            tr->det[rows[r]] = (int32_t)cols[k];
+            d->track[cols[k]] = (int32_t)rows[r];
+            continue;
+        }
+        if (sub_row[r] == UINT32_MAX) {
+            sc->rowarg[n_sub] = (int32_t)r;
+            sub_row[r] = n_sub++;
+        }
+        if (sub_col[k] == UINT32_MAX)
+            sub_col[k] = (*n_cols)++;
+    }
+    return n_sub;
+}
+
+/* The solver on what assign_isolated left of cluster c: its rows in the
+ * order they first appear among the pairs, likewise its columns. */
+static void assign_rest(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
+                        gentrack_assoc_scratch *sc, const uint32_t *rows, const uint32_t *cols, uint32_t nc,
+                        const gentrack_pair *pr, uint32_t np, uint32_t c, uint32_t n_sub, uint32_t n_cols)
+{
+    const uint32_t *sub_row = sc->row_det, *sub_col = sc->row_pos;
+    gentrack_assign_result res;
+    uint32_t i, j, e;
+    for (i = 0; i < n_sub * n_cols; i++)
+        sc->cost[i] = INFINITY;
     for (e = 0; e < np; e++)
-        if (pair_allowed_in(sc, cols, &pr[e], c, ceiling)) {
-            const uint32_t t = rows[pr[e].row], k = cols[pr[e].col];
-            tr->det[t] = (int32_t)k;
-            d->track[k] = (int32_t)t;
-        }
-    return 1;
+        if (sc->keep[cols[pr[e].col]] == c && sub_row[pr[e].row] != UINT32_MAX && sub_col[pr[e].col] != UINT32_MAX)
+            sc->cost[(size_t)sub_row[pr[e].row] * n_cols + sub_col[pr[e].col]] = pr[e].cost;
+    if (gentrack_assign_solve(sc->cost, NULL, n_sub, n_cols, n_cols, cfg->cost_ceiling, sc->ws, sc->ws_size,
+                              sc->row_to_col, NULL, &res) != GENTRACK_OK)
+        return; /* unreachable: n_sub, n_cols <= K */
+    for (i = 0; i < n_sub; i++) {
+        const int32_t s = sc->row_to_col[i];
+        if (s < 0)
+            continue;
+        for (j = 0; j < nc && sub_col[j] != (uint32_t)s; j++)
+            ;
+        tr->det[rows[sc->rowarg[i]]] = (int32_t)cols[j];
+        d->track[cols[j]] = (int32_t)rows[sc->rowarg[i]];
+    }
 }
 
 void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, gentrack_dets *d,
                                gentrack_clusters *cl, gentrack_assoc_scratch *sc, gentrack_counters *ctr)
 {
-    uint32_t c, i, j, e;
+    uint32_t c, i, j;
 
     /* stage 4: one assignment per cluster on its final local costs */
     for (c = 0; c < cl->n; c++) {
@@ -399,8 +446,7 @@ void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, 
         const gentrack_pair *pr = &sc->pairs[sc->pair_off[c]];
         const uint32_t np = sc->pair_off[c + 1] - sc->pair_off[c];
         gentrack_cluster *o = &cl->out[c];
-        gentrack_assign_result res;
-        uint32_t kept = 0;
+        uint32_t kept = 0, n_sub, n_cols;
 
         for (j = 0; j < nc; j++)
             kept += sc->keep[cols[j]] == c;
@@ -429,22 +475,9 @@ void gentrack_associate_assign(const gentrack_config *cfg, gentrack_tracks *tr, 
             ctr->largest_problem = nr;
         if (nc > ctr->largest_problem)
             ctr->largest_problem = nc;
-        if (assign_isolated(cfg, tr, d, sc, rows, cols, nr, nc, pr, np, c))
-            continue;
-        for (i = 0; i < nr * nc; i++)
-            sc->cost[i] = INFINITY;
-        for (e = 0; e < np; e++)
-            if (sc->keep[cols[pr[e].col]] == c)
-                sc->cost[(size_t)pr[e].row * nc + pr[e].col] = pr[e].cost;
-        if (gentrack_assign_solve(sc->cost, NULL, nr, nc, nc, cfg->cost_ceiling, sc->ws, sc->ws_size,
-                                  sc->row_to_col, NULL, &res) != GENTRACK_OK)
-            continue; /* unreachable: nr, nc <= K */
-        for (i = 0; i < nr; i++)
-            if (sc->row_to_col[i] >= 0) {
-                const uint32_t t = rows[i], k = cols[sc->row_to_col[i]];
-                tr->det[t] = (int32_t)k;
-                d->track[k] = (int32_t)t;
-            }
+        n_sub = assign_isolated(cfg, tr, d, sc, rows, cols, nr, nc, pr, np, c, &n_cols);
+        if (n_sub > 0)
+            assign_rest(cfg, tr, d, sc, rows, cols, nc, pr, np, c, n_sub, n_cols);
     }
 }
 
