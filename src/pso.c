@@ -254,7 +254,7 @@ static void appearance_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t i0,
 
 /* eq.2 fitness of the m particles of track t from its particle s0, into f[]. */
 static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, uint32_t m, const track_consts *kc,
-                          float *f)
+                          int at_prior, float *f)
 {
     const gentrack_config *cfg = c->cfg;
     const gentrack_particles *p = c->p;
@@ -269,7 +269,12 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
      * exploration term (against the particle's prior position) */
     if (norm_ok(kc->d_om)) {
         motion_to_box(&pos, m, &c->tr->pred[t], kc->d_om, fh);
-        motion_to_each(&pos, &prev, m, kc->d_om, fp);
+        /* a fresh swarm sits on its prior positions: f_m(0) = 1 exactly */
+        if (at_prior)
+            for (s = 0; s < m; s++)
+                fp[s] = 1.0f;
+        else
+            motion_to_each(&pos, &prev, m, kc->d_om, fp);
     } else {
         for (s = 0; s < m; s++)
             fh[s] = fp[s] = 0.0f;
@@ -291,7 +296,7 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
     track_consts k;
     float f;
     consts_of(c, t, &k);
-    fitness_chunk(c, t, s, 1, &k, &f);
+    fitness_chunk(c, t, s, 1, &k, 0, &f);
     return f;
 }
 #endif
@@ -353,7 +358,7 @@ GENTRACK_PARTICLE_KERNEL static void pso_init_k(const gentrack_pso_ctx *c, uint3
     swarm_start(c->p, t);
     consts_of(c, t, &k);
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK)
-        fitness_chunk(c, t, s, chunk_len(S, s), &k, &c->p->bfit[w0 + s]);
+        fitness_chunk(c, t, s, chunk_len(S, s), &k, 1, &c->p->bfit[w0 + s]);
     update_gbest(c, t);
 }
 
@@ -455,7 +460,7 @@ GENTRACK_PARTICLE_KERNEL static void pso_evaluate_k(const gentrack_pso_ctx *c, u
     consts_of(c, t, &kc);
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK) {
         const uint32_t m = chunk_len(S, s);
-        fitness_chunk(c, t, s, m, &kc, f);
+        fitness_chunk(c, t, s, m, &kc, 0, f);
         keep_better(c->p, f, t * S + s, gentrack_swarm_base(c->p, t) + s, m);
     }
     update_gbest(c, t);
