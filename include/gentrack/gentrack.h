@@ -351,7 +351,10 @@ typedef struct gentrack_config {
  * Does nothing when cfg is NULL. */
 GENTRACK_API void gentrack_config_default(gentrack_config *cfg);
 
-/* GENTRACK_OK, or the code naming the first field that is wrong. */
+/* GENTRACK_OK, or the code naming the first field that is wrong; a valid
+ * configuration that needs a feature the library was built without
+ * (descriptor_len > 0, group_min_tracks > 0, GENTRACK_ASSOC_GLOBAL; see
+ * gentrack_features()) gives GENTRACK_ERR_UNSUPPORTED. */
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_config_validate(const gentrack_config *cfg);
 
 /* ---- memory ------------------------------------------------------------------ */
@@ -536,6 +539,8 @@ typedef uint64_t (*gentrack_clock_fn)(void *user);
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_set_clock(gentrack_tracker *trk, gentrack_clock_fn fn, void *user);
 
 /* Installs (fn != NULL) or removes (fn == NULL) the appearance callback.
+ * Constant time. GENTRACK_ERR_UNSUPPORTED when fn != NULL and the library
+ * was built without appearance (gentrack_features()); else
  * GENTRACK_ERR_BAD_ARGUMENT when fn != NULL but the tracker was configured
  * with descriptor_len == 0. */
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_set_appearance(gentrack_tracker *trk, gentrack_describe_fn fn,
@@ -756,8 +761,10 @@ GENTRACK_API void gentrack_frame_init(gentrack_frame *f);
  * camera motion. GENTRACK_ERR_NULL for a NULL trk, f or out, or NULL dets
  * with n_dets > 0; GENTRACK_ERR_BAD_ARGUMENT for a struct_size other than
  * sizeof(gentrack_frame), an unknown time_kind, an invalid camera motion, or
- * descriptors without descriptor_len; GENTRACK_ERR_CORRUPT for a damaged
- * tracker. On error the tracker is unchanged and out is zeroed. Cost: linear
+ * descriptors without descriptor_len; GENTRACK_ERR_UNSUPPORTED for a camera
+ * motion when the library was built without it (gentrack_features());
+ * GENTRACK_ERR_CORRUPT for a damaged tracker. On error the tracker is
+ * unchanged and out is zeroed. Cost: linear
  * in the live tracks and detections at a fixed density (docs/performance.md).
  */
 GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame *f,
