@@ -31,6 +31,23 @@ void gentrack_layout_begin(gentrack_layout *l, gentrack_layout_mode mode, void *
     l->corrupt = 0;
 }
 
+#if GENTRACK_GUARD_BYTES > 0
+/* The guard after a sub-object still holds its pattern: compared a word at
+ * a time (gentrack_check runs this for every sub-object; a byte loop was a
+ * tenth of a fuzz execution). */
+static int guard_intact(const uint8_t *g)
+{
+    const uint64_t pattern = (uint64_t)GENTRACK_GUARD_PATTERN * 0x0101010101010101u;
+    uint64_t w, diff = 0;
+    size_t i;
+    for (i = 0; i < GENTRACK_GUARD_BYTES; i += sizeof(w)) {
+        memcpy(&w, g + i, sizeof(w));
+        diff |= w ^ pattern;
+    }
+    return diff == 0;
+}
+#endif
+
 void *gentrack_layout_take(gentrack_layout *l, size_t count, size_t elem_size)
 {
     const size_t align = GENTRACK_ARENA_ALIGN;
@@ -57,11 +74,8 @@ void *gentrack_layout_take(gentrack_layout *l, size_t count, size_t elem_size)
 #if GENTRACK_GUARD_BYTES > 0
     if (l->mode == GENTRACK_LAYOUT_PLACE) {
         memset(p + bytes, GENTRACK_GUARD_PATTERN, GENTRACK_GUARD_BYTES);
-    } else {
-        size_t i;
-        for (i = 0; i < GENTRACK_GUARD_BYTES; i++)
-            if (p[bytes + i] != GENTRACK_GUARD_PATTERN)
-                l->corrupt = 1;
+    } else if (!guard_intact(p + bytes)) {
+        l->corrupt = 1;
     }
 #endif
     return p;

@@ -25,7 +25,7 @@
 #endif
 
 #if GENTRACK_GUARDS
-#define GENTRACK_GUARD_BYTES 16u
+#define GENTRACK_GUARD_BYTES 16u /* a multiple of 8: checked a 64-bit word at a time */
 #else
 #define GENTRACK_GUARD_BYTES 0u
 #endif

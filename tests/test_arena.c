@@ -124,7 +124,7 @@ static void test_guards_detect_overrun(void **state)
 {
     gentrack_layout l;
     void *ptrs[7];
-    size_t size;
+    size_t size, i;
     uint8_t *mem;
     (void)state;
 
@@ -140,11 +140,20 @@ static void test_guards_detect_overrun(void **state)
     gentrack_layout_begin(&l, GENTRACK_LAYOUT_CHECK, mem, size);
     walk(&l, ptrs);
     assert_false(l.corrupt);
-    /* one byte past the 17-byte object is caught */
-    ((uint8_t *)ptrs[4])[17] = 0;
-    gentrack_layout_begin(&l, GENTRACK_LAYOUT_CHECK, mem, size);
-    walk(&l, ptrs);
-    assert_true(l.corrupt);
+    /* a one-bit change in any of the guard bytes after the 17-byte object
+     * is caught (the guard is compared a word at a time: each byte of each
+     * word counts) */
+    for (i = 0; i < GENTRACK_GUARD_BYTES; i++) {
+        uint8_t *g = (uint8_t *)ptrs[4] + 17 + i;
+        *g ^= 0x10u;
+        gentrack_layout_begin(&l, GENTRACK_LAYOUT_CHECK, mem, size);
+        walk(&l, ptrs);
+        assert_true(l.corrupt);
+        *g ^= 0x10u;
+        gentrack_layout_begin(&l, GENTRACK_LAYOUT_CHECK, mem, size);
+        walk(&l, ptrs);
+        assert_false(l.corrupt);
+    }
     free(mem);
 }
 #endif
