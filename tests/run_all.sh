@@ -162,7 +162,7 @@ step "libFuzzer harnesses (bounded)"
 # tests/fuzz (docs/security.md, "Fuzzing"): fuzz_tracker (the library's API
 # with edge-value configurations, detections and calls; invariants and
 # determinism asserted), fuzz_tracker_quick (the same on 8 operations and one
-# run: breadth, over a thousand executions a second) and fuzz_parsers
+# run: breadth, over two thousand executions a second) and fuzz_parsers
 # (det.txt, seqinfo.ini, config files), built with clang, libFuzzer, ASan
 # and UBSan, each run for
 # ${GENTRACK_FUZZ_SECONDS:-20} s on a fresh copy of its seed corpus (the tree

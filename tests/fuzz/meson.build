@@ -18,7 +18,13 @@ fuzz_cc = meson.get_compiler('c')
 # -O1 whatever the buildtype: at -O0 an execution is several times slower
 fuzz_flags = ['-fsanitize=fuzzer-no-link,address,undefined', '-fno-sanitize-recover=all',
   '-fno-omit-frame-pointer', '-O1', '-g']
-fuzz_lib_flags = fuzz_flags + ['-fsanitize-coverage-ignorelist=' + (meson.current_source_dir() / 'coverage_ignore.txt')]
+# The library is compiled without comparison tracing (trace-cmp; the
+# harnesses keep it): its integer comparisons are loop bounds, indices and
+# counts over values the harness decoded itself, where they are traced, and
+# a saved image the harness damages fails its checksum first. Tracing them
+# took over half of every execution.
+fuzz_lib_flags = fuzz_flags + ['-fno-sanitize-coverage=trace-cmp',
+  '-fsanitize-coverage-ignorelist=' + (meson.current_source_dir() / 'coverage_ignore.txt')]
 fuzz_link = ['-fsanitize=fuzzer,address,undefined']
 fuzz_ok = fuzz_cc.get_id() == 'clang' and fuzz_cc.links(
   'int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n) { (void)d; (void)n; return 0; }',
