@@ -61,7 +61,7 @@ const char *gentrack_strerror(gentrack_status status)
     case GENTRACK_ERR_CFG_CONFIRM_HITS: return "config: confirm_hits must be in [1, GENTRACK_CONFIRM_HITS_LIMIT]";
     case GENTRACK_ERR_CFG_MAX_COAST: return "config: max_coast_s must be in (0, GENTRACK_MAX_COAST_S_LIMIT] seconds";
     case GENTRACK_ERR_CFG_ASSOC_MODE:
-        return "config: assoc_mode must be a gentrack_assoc_mode, region_cols/rows in [1, 16], shared_top_n <= solver_capacity";
+        return "config: assoc_mode must be a gentrack_assoc_mode, region_cols/rows in [1, 16], shared_top_n <= gentrack_solver_side()";
     case GENTRACK_ERR_CFG_SAMPLING:
         return "config: eq.1 needs box_noise, velocity_noise, box_noise_bound, velocity_noise_bound in [0, 10], "
                "max_speed and coast_spread in [0, 1000], noise_share + velocity_share = 1";

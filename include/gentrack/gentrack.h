@@ -100,7 +100,7 @@ typedef enum gentrack_status {
     GENTRACK_ERR_CFG_CONFIRM_HITS = 17,  /* confirm_hits not in [1, GENTRACK_CONFIRM_HITS_LIMIT] */
     GENTRACK_ERR_CFG_MAX_COAST = 18,     /* max_coast_s not in (0, GENTRACK_MAX_COAST_S_LIMIT] */
     GENTRACK_ERR_CFG_ASSOC_MODE = 19,    /* assoc_mode unknown, region grid not in [1, 16] x [1, 16], or
-                                       shared_top_n > solver_capacity */
+                                       shared_top_n > gentrack_solver_side() */
     /* configuration: weights and thresholds (each finite and within the range its field comment gives,
      * so that the arithmetic stays finite) */
     GENTRACK_ERR_CFG_SAMPLING = 20,      /* eq.1: box_noise, velocity_noise, *_noise_bound not in [0, 10], max_speed
@@ -127,7 +127,8 @@ typedef enum gentrack_status {
                                        [1, 100], or min_match_iou not in [0, 1] */
     GENTRACK_ERR_CFG_LIFECYCLE = 31,     /* birth_confidence / report_penalty not in [0,1], or report_coast_s
                                        not in [0, max_coast_s] */
-    GENTRACK_ERR_CFG_ENTRANCES = 32,     /* n_entrances > GENTRACK_MAX_ENTRANCES or an area is not finite */
+    GENTRACK_ERR_CFG_ENTRANCES = 32,     /* n_entrances > GENTRACK_MAX_ENTRANCES, or an area is not finite
+                                       or has a negative side */
     GENTRACK_ERR_CFG_FRAME_RATE = 33,    /* frame_rate not in [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] */
     GENTRACK_ERR_CFG_MOTION_MODEL = 34,  /* velocity_model / coast_model unknown, or filter_gain_x not in (0, 1]
                                        or filter_gain_v not in [0, 1] */
@@ -233,7 +234,7 @@ typedef struct gentrack_config {
                                    see gentrack_solver_side() */
     float weak_max_age_s;       /* d_max (eq.7, eq.10), seconds: a weak track's age limit in the paper's
                                    penalty model, and eq.7's sigma = penalty_onset x d_max. Not SORT's
-                                   max_age: that is max_coast_s */
+                                   max_age: that is max_coast_s. (0, GENTRACK_MAX_COAST_S_LIMIT] */
     uint32_t confirm_hits;      /* matches before a track is reported (tentative stage) */
     uint32_t assoc_mode;        /* gentrack_assoc_mode (section 2.2) */
     uint32_t region_cols;       /* region mode (and auto's split): image split into cols x rows */
@@ -246,9 +247,11 @@ typedef struct gentrack_config {
     /* time and motion (beyond the paper; velocity_model = REGRESSION and coast_model = PAPER give
      * the paper's form, see docs/parameters.md) */
     float frame_rate;           /* nominal frames per second; durations below are seconds */
-    float max_coast_s;          /* a weak track is removed after coasting this long, whatever eq.7 says */
+    float max_coast_s;          /* a weak track is removed after coasting this long, whatever eq.7 says,
+                                   (0, GENTRACK_MAX_COAST_S_LIMIT] */
     float report_coast_s;       /* a confirmed weak track is still reported while it has coasted at most
-                                   this long (0: weak tracks are reported only by report_penalty) */
+                                   this long (0: weak tracks are reported only by report_penalty),
+                                   [0, max_coast_s] */
     uint32_t velocity_model;    /* gentrack_velocity_model */
     uint32_t coast_model;       /* gentrack_coast_model */
     float filter_gain_x;        /* velocity filter alpha: share of the innovation the box takes, (0, 1] */
@@ -258,7 +261,7 @@ typedef struct gentrack_config {
     float box_noise;            /* epsilon_X: gain of the random box perturbation U_X, [0, 10] */
     float velocity_noise;       /* epsilon_V: gain of the random velocity perturbation U_V, [0, 10] */
     float noise_share;          /* lambda_X: share of a particle's step that is box noise;
-                                   noise_share + velocity_share = 1 */
+                                   noise_share + velocity_share = 1, each >= 0 */
     float velocity_share;       /* lambda_V: share of a particle's step that follows its velocity */
     float box_noise_bound;      /* U_X^max as a fraction of the previous box size, [0, 10] */
     float velocity_noise_bound; /* U_V^max as a fraction of the previous box size, [0, 10] */
@@ -288,7 +291,7 @@ typedef struct gentrack_config {
     float cost_penalty_weight;  /* lambda_h (eq.5): weight of the track's penalty */
     float cost_iou_weight;      /* sigma_u (eq.6): IoU share of C_m; + cost_distance_weight = 1 */
     float cost_distance_weight; /* sigma_d (eq.6): centre distance share of C_m */
-    float iou_height_weight;    /* eq.6 IoU: weight of the height-interval IoU against 2-D IoU */
+    float iou_height_weight;    /* eq.6 IoU: weight of the height-interval IoU against 2-D IoU, [0, 1] */
     float cost_ceiling;         /* pairs costing more stay unmatched, in (0, 1] */
 
     /* eq.7-9: weak tracks */
@@ -299,35 +302,41 @@ typedef struct gentrack_config {
     float entrance_penalty;     /* Delta_e (eq.7) inside entrance areas, [0, 1] */
     float neighbour_follow_cosine; /* delta_d (eq.8): a weak track follows its strong neighbours when
                                    its velocity and theirs agree to this cosine, [-1, 1] */
-    float global_best_trust;    /* sigma_g (eq.8): share of the PSO global best in a weak track's box */
+    float global_best_trust;    /* sigma_g (eq.8): share of the PSO global best in a weak track's box,
+                                   [0, 1] */
     float coast_min_speed;      /* tau_V (eq.9): weak tracks slower than this stay put, pixels per
-                                   second */
+                                   second, [0, 1e6] */
 
     /* eq.11-12: association */
-    float grid_inflate;         /* epsilon: box inflation ratio on the grid */
+    float grid_inflate;         /* epsilon: box inflation ratio on the grid, [0, 4] */
     float pair_radius;          /* lambda_D (eq.12): valid-pair radius as a multiple of the detection
                                    diagonal, (1, 100] */
     float size_gate;            /* a pair is valid only when the larger of the predicted and the detected
-                                   height is at most size_gate times the smaller (0: no size test) */
+                                   height is at most size_gate times the smaller (0: no size test);
+                                   0 or [1, 100] */
     float min_match_iou;        /* a track matched in the previous frame pairs only with detections whose
                                    IoU with its prediction is at least this (SORT's iou_threshold; coasting
-                                   tracks are not held to it; 0: the paper's mask, eq.12 alone) */
+                                   tracks are not held to it; 0: the paper's mask, eq.12 alone), [0, 1] */
 
     /* lifecycle */
-    float birth_confidence;     /* unmatched detections below this do not start tracks */
-    float report_penalty;       /* weak tracks are reported while penalty < this */
+    float birth_confidence;     /* unmatched detections below this do not start tracks, [0, 1] */
+    float report_penalty;       /* weak tracks are also reported while penalty < this (report_coast_s),
+                                   [0, 1] */
 
     /* appearance where identity is decided (beyond the paper, whose appearance is eq.3's f_s in the
      * PSO fitness only); active when detections have descriptors, from the callback or from
      * gentrack_step_with_descriptors(). appearance_weight = 0 and reid_s = 0 give the paper's form. */
-    float appearance_weight;    /* lambda_a: eq.5 cost + lambda_a * min(1, (1 - cos) / appearance_distance) */
+    float appearance_weight;    /* lambda_a: eq.5 cost + lambda_a * min(1, (1 - cos) / appearance_distance),
+                                   [0, 1] */
     float appearance_distance;  /* cosine distance at which the appearance cost saturates, (0, 2] */
-    float appearance_rate;      /* share a matched detection's descriptor takes in the track's reference */
+    float appearance_rate;      /* share a matched detection's descriptor takes in the track's reference,
+                                   (0, 1] */
     float reid_s;               /* a weak track past max_coast_s stays this long, matchable only by
-                                   re-identification (0: no re-identification) */
-    float reid_similarity;      /* cosine a new detection needs to re-identify such a track */
+                                   re-identification (0: no re-identification),
+                                   [0, GENTRACK_MAX_COAST_S_LIMIT] */
+    float reid_similarity;      /* cosine a new detection needs to re-identify such a track, [0, 1] */
     float reid_radius;          /* ... and its centre within reid_radius detection diagonals x
-                                   (1 + seconds lost) of the track's last position */
+                                   (1 + seconds lost) of the track's last position, (0, 100] */
 
     /* identity */
     uint32_t match_across_classes; /* 0 (default): a track matches only detections of the class it was
@@ -391,7 +400,8 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
  * The bound mirrors the layout object by object: with guard bytes (debug
  * builds) it exceeds gentrack_mem_size() only by the slack of the tracker
  * header's size (GENTRACK_HEADER_BOUND); without them by 16 bytes per
- * sub-object as well (about 1.6 KiB; 3% at 32 targets / 640x480). It is
+ * sub-object as well (1,600 bytes for the 100 sub-objects at 32 targets /
+ * 640x480; 2,088 with the header's slack, 3.2%, on x86-64). It is
  * always a multiple of 8, so "/ 8" sizes a uint64_t array exactly. The
  * tests check it against gentrack_mem_size() on thousands of configurations.
  */
@@ -554,9 +564,10 @@ typedef enum gentrack_track_kind {
 
 /* One live track in a step result. */
 typedef struct gentrack_track {
-    uint32_t id;                /* per tracker, from 1, monotonic, never reused */
+    uint32_t id;                /* per tracker, from id_base in steps of id_stride, monotonic, never reused */
     float x, y, w, h;           /* box, top-left form, pixels */
-    float vx, vy, vw, vh;       /* regressed velocity of centre and size, pixels/frame */
+    float vx, vy, vw, vh;       /* velocity of centre and size, pixels/frame: filtered (vw, vh 0) or regressed,
+                                   as velocity_model says */
     float penalty;              /* X^pen in [0, 1] */
     float age;                  /* X^age (eq.7) in [0, d_max], d_max = weak_max_age_s in frames */
     float confidence;           /* confidence of the last matched detection */
@@ -569,7 +580,8 @@ typedef struct gentrack_track {
                                    or for a track born this frame */
     uint8_t kind;               /* gentrack_track_kind */
     uint8_t confirmed;          /* 1 once it has had confirm_hits matches */
-    uint8_t reported;           /* 1 when it should be shown: confirmed, and weak only while penalty < report_penalty */
+    uint8_t reported;           /* 1 when it should be shown: confirmed, and if weak, coasted at most
+                                   report_coast_s or penalty < report_penalty */
     uint8_t reserved_;
 } gentrack_track;
 
@@ -609,7 +621,7 @@ typedef struct gentrack_counters {
     uint32_t problems;              /* assignment problems solved */
     uint32_t largest_problem;       /* max(rows, cols) of the largest one */
     uint32_t solver_overflows;      /* cluster modes: what had to be left out, counted once per cluster
-                                       with more detections than solver_capacity and once per detection
+                                       with more detections than gentrack_solver_side() and once per detection
                                        touching more than GENTRACK_MAX_DET_CLUSTERS clusters */
     uint32_t appearance_calls;      /* descriptor callback invocations */
     uint32_t appearance_failures;   /* callback returned non-zero */
@@ -772,7 +784,7 @@ GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_step_frame(gentrack_tra
 
 /*
  * Runs one frame: particles (eq.1), PSO (eq.2-4), association (eq.5-6, 12),
- * updates (eq.7-10) and velocity regression. dets may be NULL when n_dets is
+ * updates (eq.7-10) and the velocity filter or regression. dets may be NULL when n_dets is
  * 0. frame labels count nominal frames (GENTRACK_TIME_LABEL of
  * gentrack_frame): a label that skips frames advances the tracks by the
  * frames skipped; one that repeats or goes back is a discontinuity (counted,
