@@ -5,6 +5,9 @@
 #     each with positive median <= p90 <= p99 times, and a gentrack/peer ratio;
 #   - the summary line of gentrack-bench is passed through;
 #   - arguments after -- reach gentrack-bench (--assoc global shows as assoc_mode=0);
+#   - gentrack's instructions per frame: from perf events, or else from callgrind
+#     where valgrind is installed (a positive count, the same in a second run
+#     of the same scene), or else "unavailable"; --no-instructions: "not counted";
 #   - an unknown peer and --rounds 0 are refused with exit 2, naming the problem;
 #   - --scaling 5,10 (20 frames, one round, --plot): one row per target count in
 #     the ms-per-frame and the per-target tables, each with the target count, a
@@ -52,7 +55,31 @@ else
     fi
     grep -q '^gentrack-bench .*assoc_mode=0 ' "$tmp/out" && ok "arguments after -- reach gentrack-bench" \
         || { bad "no assoc_mode=0 summary"; cat "$tmp/out"; }
+    instr=$(sed -n 's/^gentrack_step instructions per frame: //p' "$tmp/out")
+    if grep -q 'instructions_per_frame=[0-9]' "$tmp/out"; then
+        case $instr in [1-9]*" (perf events)") ok "instructions from perf: $instr" ;;
+                       *) bad "instructions line with perf: '$instr'" ;; esac
+    elif command -v valgrind >/dev/null 2>&1; then
+        case $instr in
+            [1-9]*" (callgrind, gentrack_step inclusive, 60 frames)")
+                ok "instructions from callgrind: $instr"
+                python3 "$SCRIPT" --preset robot --frames 60 --rounds 1 --peers SORT --bench "$BENCH" \
+                    -- --assoc global >"$tmp/out2" 2>"$tmp/err"
+                again=$(sed -n 's/^gentrack_step instructions per frame: //p' "$tmp/out2")
+                [ "$again" = "$instr" ] && ok "the same count in a second run" \
+                    || bad "callgrind counts differ: '$instr' then '$again'" ;;
+            *) bad "instructions line with valgrind: '$instr'" ;;
+        esac
+    else
+        case $instr in "unavailable (no perf events, valgrind not installed)") ok "instructions unavailable" ;;
+                       *) bad "instructions line without perf or valgrind: '$instr'" ;; esac
+    fi
 fi
+
+python3 "$SCRIPT" --preset robot --frames 20 --rounds 1 --peers SORT --no-instructions --bench "$BENCH" \
+    >"$tmp/out" 2>"$tmp/err"
+grep -q '^gentrack_step instructions per frame: not counted (--no-instructions)$' "$tmp/out" \
+    && ok "--no-instructions: not counted" || { bad "--no-instructions"; cat "$tmp/out" "$tmp/err"; }
 
 python3 "$SCRIPT" --preset robot --peers FOO --bench "$BENCH" >/dev/null 2>"$tmp/err"
 rc=$?
