@@ -92,15 +92,20 @@ if (add_languages('cpp', required : false, native : false) and
   test('header-c++', header_cpp, suite : 'headers')
 endif
 
-# The libraries must not reference any heap or stdio symbol.
+# The libraries must not reference any heap or stdio symbol (each kind this
+# build makes: -Ddefault_library=static or shared makes one).
 nm = find_program('nm', required : false)
 if nm.found()
-  test('symbols-static', find_program('check_symbols.sh'),
-    args : [nm.full_path(), gentrack_lib.get_static_lib()],
-    suite : 'symbols')
-  test('symbols-shared', find_program('check_symbols.sh'),
-    args : [nm.full_path(), gentrack_lib.get_shared_lib()],
-    suite : 'symbols')
+  if lib_kind != 'shared'
+    test('symbols-static', find_program('check_symbols.sh'),
+      args : [nm.full_path(), lib_kind == 'both' ? gentrack_lib.get_static_lib() : gentrack_lib],
+      suite : 'symbols')
+  endif
+  if lib_kind != 'static'
+    test('symbols-shared', find_program('check_symbols.sh'),
+      args : [nm.full_path(), lib_kind == 'both' ? gentrack_lib.get_shared_lib() : gentrack_lib],
+      suite : 'symbols')
+  endif
 endif
 
 valgrind = find_program('valgrind', required : false)

@@ -144,6 +144,8 @@ step "32-bit build (i386)"
 # threads, headers, symbols) with asserts and guard bytes on. Needs
 # gcc-multilib and libcmocka-dev:i386 (.ci/install-deps.sh); the tools need
 # OpenCV, which is not installed for i386. See cross/i686-linux-gnu.ini.
+# Built as a static library only (-Ddefault_library=static), so the build
+# files' single-kind path is built and tested too (the others build both).
 printf 'int main(void) { return 0; }\n' >"$root/m32-probe.c"
 if ! gcc -m32 "$root/m32-probe.c" -o "$root/m32-probe" 2>/dev/null; then
     echo "gcc -m32 does not link (gcc-multilib not installed): skipping (run .ci/install-deps.sh)"
@@ -153,7 +155,7 @@ elif ! PKG_CONFIG_LIBDIR=/usr/lib/i386-linux-gnu/pkgconfig pkg-config --exists c
     skipped=$((skipped + 1))
 else
     setup "$root/i386" --native-file cross/i686-linux-gnu.ini -Dbuildtype=debugoptimized \
-        -Dtests=enabled -Dtools=disabled -Dexamples=disabled
+        -Ddefault_library=static -Dtests=enabled -Dtools=disabled -Dexamples=disabled
     ninja -C "$root/i386"
     run_suite "$root/i386"
 fi
