@@ -79,6 +79,9 @@ gentrack_internal = static_library('gentrack_internal', gentrack_sources,
 # (box overlaps, grid lookups) and specialises the rest (docs/porting.md).
 # Same floats either way (-ffp-contract=off holds through LTO). Fat objects
 # keep the static archive linkable without LTO, or by another compiler.
+# Bare metal leaves it off: on a Cortex-M7 it saves 1.3 KB of code but puts
+# gentrack_step's stack at 1,004 bytes (860 without), past what the
+# -fstack-usage call graph of the compiled objects says (docs/memory.md).
 lib_lto = get_option('lto').disable_auto_if(host_machine.system() == 'none').allowed()
 lib_overrides = ['unity=on', 'unity_size=100']
 lib_c_args = gentrack_c_args
