@@ -4,10 +4,14 @@
 //   gentrack-bench seq=NAME frames=N repeat=R ms_mean=.. ms_median=.. ms_p90=.. ms_p99=.. ...
 // then, per stage of gentrack_step (gentrack_set_clock), one line
 //   stage=NAME ms_median=.. ms_p90=.. ms_p99=.. ms_mean=.. share=..
-// and, where Linux perf events are allowed, instructions per frame.
+// and, where Linux perf events are allowed (or with --callgrind, valgrind),
+// instructions per frame.
 #include <linux/perf_event.h>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/ioctl.h>
 #include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -34,6 +39,7 @@ const char *kUsage =
     "usage: gentrack-bench [--seq DIR [--det FILE]] [--preset NAME] [--frames N] [--repeat R]\n"
     "                      [--seed N] [--targets N] [--config FILE]\n"
     "                      [--assoc auto|clustered|region|global] [--times FILE|-] [--no-stages]\n"
+    "                      [--callgrind]\n"
     "\n"
     "Times gentrack_step alone, detections preloaded. Without --seq it simulates a\n"
     "scene with gentrack-sim's model (preset 'street' unless --preset; --targets sets\n"
@@ -41,8 +47,12 @@ const char *kUsage =
     "key=value pairs (median, p90, p99 per frame...), one line per pipeline stage\n"
     "(from gentrack_set_clock; --no-stages runs without the clock) and\n"
     "instructions per frame where Linux perf events are allowed\n"
-    "(instructions_per_frame=unavailable otherwise). --times writes each frame's\n"
-    "milliseconds, one per line, of the last run (- for standard output).\n";
+    "(instructions_per_frame=unavailable otherwise; instructions_source says\n"
+    "which). --callgrind: where perf cannot count, one more run of the same\n"
+    "scene under valgrind's callgrind counts gentrack_step's instructions\n"
+    "(inclusive, every frame; deterministic, about 50 times a plain run).\n"
+    "--times writes each frame's milliseconds, one per line, of the last run\n"
+    "(- for standard output).\n";
 
 // Nanoseconds of the steady clock: the tracker's per-stage clock.
 uint64_t now_ns(void *)
@@ -106,6 +116,49 @@ long parse_long(const std::string &flag, const std::string &v, long lo)
     return x;
 }
 
+// gentrack_step's instructions per frame of the same scene, counted by
+// callgrind in a child run of this program (args: this run's options without
+// --callgrind), or -1 when valgrind cannot run it.
+double callgrind_instructions(const std::vector<std::string> &args, int n_frames)
+{
+    char self[4096];
+    const ssize_t len = readlink("/proc/self/exe", self, sizeof(self) - 1);
+    if (len <= 0 || n_frames <= 0)
+        return -1;
+    self[len] = '\0';
+    const fs::path out = fs::temp_directory_path() / ("gentrack-bench-callgrind-" + std::to_string(getpid()));
+    std::vector<std::string> cmd = {"valgrind", "--tool=callgrind", "--toggle-collect=gentrack_step",
+                                    "--callgrind-out-file=" + out.string(), self};
+    cmd.insert(cmd.end(), args.begin(), args.end());
+    cmd.insert(cmd.end(), {"--repeat", "1", "--no-stages"});
+    std::vector<char *> argv;
+    for (auto &a : cmd)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid;
+    const int rc = posix_spawnp(&pid, "valgrind", &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    int status = 0;
+    if (rc != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        std::error_code ec;
+        fs::remove(out, ec);
+        return -1;
+    }
+    std::ifstream in(out);
+    std::string line;
+    double total = -1;
+    while (std::getline(in, line))
+        if (line.rfind("summary:", 0) == 0)
+            total = std::strtod(line.c_str() + 8, nullptr);
+    std::error_code ec;
+    fs::remove(out, ec);
+    return total < 0 ? -1 : total / n_frames;
+}
+
 double pct(std::vector<double> v, double q)
 {
     std::sort(v.begin(), v.end());
@@ -123,8 +176,20 @@ int main(int argc, char **argv)
     uint32_t assoc_mode = GENTRACK_ASSOC_AUTO;
     long frames = 0, repeat = 3;
     uint64_t seed = 1;
+    bool use_callgrind = false;
+    std::vector<std::string> child_args; // the options again, for a --callgrind child run
     for (int i = 1; i < argc; i++) {
         const std::string a = argv[i];
+        if (a == "--callgrind") {
+            use_callgrind = true;
+            continue;
+        }
+        const bool flag = a == "--no-stages" || a == "--help" || a == "-h";
+        if (a != "--times") { // the child's times would overwrite this run's file
+            child_args.push_back(a);
+            if (!flag && i + 1 < argc)
+                child_args.push_back(argv[i + 1]);
+        }
         auto value = [&]() -> std::string {
             if (i + 1 >= argc)
                 die(a + " needs a value");
@@ -211,6 +276,8 @@ int main(int argc, char **argv)
         for (const auto &f : by_frame)
             n_dets += f.dets.size();
         const InstructionCounter icount;
+        // perf counts each run itself; without it, --callgrind counts once
+        const double cg_ipf = icount.fd < 0 && use_callgrind ? callgrind_instructions(child_args, n_frames) : -1;
         for (long r = 0; r < repeat; r++) {
             gentrack_tracker *trk = nullptr;
             if (gentrack_status st = gentrack_init(&trk, &cfg, arena.data(), need); st != GENTRACK_OK)
@@ -259,19 +326,23 @@ int main(int argc, char **argv)
                 sum += x;
             const double n = (double)ms.size();
             const std::string ipf =
-                instructions < 0 ? "unavailable" : std::to_string((long long)std::llround((double)instructions / n));
+                instructions >= 0 ? std::to_string((long long)std::llround((double)instructions / n))
+                : cg_ipf >= 0     ? std::to_string((long long)std::llround(cg_ipf))
+                                  : "unavailable";
+            const char *isrc = instructions >= 0 ? "perf" : cg_ipf >= 0 ? "callgrind" : "none";
             std::printf("gentrack-bench seq=%s frames=%zu run=%ld ms_mean=%.4f ms_median=%.4f ms_p90=%.4f "
                         "ms_p99=%.4f ms_max=%.4f instructions_per_frame=%s dets_per_frame=%.1f "
                         "tracks_per_frame=%.1f costs_per_frame=%.1f "
                         "mask_tests_per_frame=%.1f clusters_per_frame=%.1f largest_cluster=%u "
                         "shared_dets_per_frame=%.2f splits=%llu problems_per_frame=%.1f largest_problem=%u "
-                        "assoc_mode=%u arena_bytes=%zu particles=%u pso_iterations=%u stage_clock=%s\n",
+                        "assoc_mode=%u arena_bytes=%zu particles=%u pso_iterations=%u stage_clock=%s "
+                        "instructions_source=%s\n",
                         name.c_str(), ms.size(), r + 1, sum / n, pct(ms, 0.5), pct(ms, 0.9), pct(ms, 0.99),
                         *std::max_element(ms.begin(), ms.end()), ipf.c_str(), (double)n_dets / n,
                         (double)tracks / n, (double)costs / n, (double)masks / n, (double)clusters / n,
                         largest_cluster, (double)shared / n, (unsigned long long)splits, (double)problems / n,
                         largest_problem, cfg.assoc_mode, need, cfg.particles, cfg.pso_iterations,
-                        stages ? "on" : "off");
+                        stages ? "on" : "off", isrc);
             if (stages) {
                 double total = 0;
                 std::vector<double> mean(GENTRACK_STAGE_COUNT);

@@ -8,6 +8,9 @@
 #   - gentrack's instructions per frame: from perf events, or else from callgrind
 #     where valgrind is installed (a positive count, the same in a second run
 #     of the same scene), or else "unavailable"; --no-instructions: "not counted";
+#   - gentrack-bench --callgrind itself: each run's line names its source (perf,
+#     callgrind or none) with a positive count for perf and callgrind, the same
+#     callgrind count in every run, and --times still writes this run's frames;
 #   - an unknown peer and --rounds 0 are refused with exit 2, naming the problem;
 #   - --scaling 5,10 (20 frames, one round, --plot): one row per target count in
 #     the ms-per-frame and the per-target tables, each with the target count, a
@@ -75,6 +78,26 @@ else
                        *) bad "instructions line without perf or valgrind: '$instr'" ;; esac
     fi
 fi
+
+"$BENCH" --preset robot --frames 20 --repeat 2 --no-stages --callgrind --times "$tmp/times" >"$tmp/cg" 2>"$tmp/err"
+rc=$?
+src=$(sed -n 's/.* instructions_source=\([a-z]*\).*/\1/p' "$tmp/cg" | sort -u)
+counts=$(sed -n 's/.* instructions_per_frame=\([^ ]*\) .*/\1/p' "$tmp/cg" | sort -u)
+if [ $rc -ne 0 ] || [ "$(grep -c '^gentrack-bench ' "$tmp/cg")" -ne 2 ]; then
+    bad "gentrack-bench --callgrind (rc $rc)"; cat "$tmp/cg" "$tmp/err"
+elif [ "$src" = perf ]; then
+    case $counts in *unavailable*) bad "perf source without a count" ;; *) ok "gentrack-bench: perf counts" ;; esac
+elif command -v valgrind >/dev/null 2>&1; then
+    case $src:$counts in
+        callgrind:[1-9]*) [ "$(printf '%s\n' "$counts" | wc -l)" -eq 1 ] \
+            && ok "gentrack-bench --callgrind: $counts a frame in both runs" || bad "callgrind counts differ: $counts" ;;
+        *) bad "gentrack-bench --callgrind: source '$src', count '$counts'" ;;
+    esac
+else
+    [ "$src:$counts" = "none:unavailable" ] && ok "gentrack-bench --callgrind without valgrind: unavailable" \
+        || bad "without valgrind: '$src' '$counts'"
+fi
+[ "$(grep -c . "$tmp/times")" -eq 20 ] && ok "--times with --callgrind: 20 frames" || bad "--times file: $(wc -l <"$tmp/times") lines"
 
 python3 "$SCRIPT" --preset robot --frames 20 --rounds 1 --peers SORT --no-instructions --bench "$BENCH" \
     >"$tmp/out" 2>"$tmp/err"
