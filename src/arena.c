@@ -35,6 +35,8 @@ void gentrack_layout_begin(gentrack_layout *l, gentrack_layout_mode mode, void *
 /* The guard after a sub-object still holds its pattern: compared a word at
  * a time (gentrack_check runs this for every sub-object; a byte loop was a
  * tenth of a fuzz execution). */
+typedef char gentrack_guard_bytes_are_words[GENTRACK_GUARD_BYTES % 8u == 0 ? 1 : -1];
+
 static int guard_intact(const uint8_t *g)
 {
     const uint64_t pattern = (uint64_t)GENTRACK_GUARD_PATTERN * 0x0101010101010101u;

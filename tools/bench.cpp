@@ -118,17 +118,27 @@ long parse_long(const std::string &flag, const std::string &v, long lo)
 
 // gentrack_step's instructions per frame of the same scene, counted by
 // callgrind in a child run of this program (args: this run's options without
-// --callgrind), or -1 when valgrind cannot run it.
+// --callgrind), or -1 (with a line on stderr saying why) when that fails.
 double callgrind_instructions(const std::vector<std::string> &args, int n_frames)
 {
+    auto fail = [](const std::string &why) {
+        std::cerr << "gentrack-bench: --callgrind: " << why << "; instructions_per_frame=unavailable\n";
+        return -1.0;
+    };
     char self[4096];
     const ssize_t len = readlink("/proc/self/exe", self, sizeof(self) - 1);
     if (len <= 0 || n_frames <= 0)
-        return -1;
+        return fail("cannot find this program (/proc/self/exe) or no frames");
     self[len] = '\0';
-    const fs::path out = fs::temp_directory_path() / ("gentrack-bench-callgrind-" + std::to_string(getpid()));
+    // a private folder for the output file (mkdtemp: no name another process
+    // can predict or share)
+    std::error_code ec;
+    std::string dir = (fs::temp_directory_path(ec) / "gentrack-bench-XXXXXX").string();
+    if (ec || !mkdtemp(dir.data()))
+        return fail("cannot make a temporary folder");
+    const std::string out = dir + "/callgrind.out";
     std::vector<std::string> cmd = {"valgrind", "--tool=callgrind", "--toggle-collect=gentrack_step",
-                                    "--callgrind-out-file=" + out.string(), self};
+                                    "--callgrind-out-file=" + out, self};
     cmd.insert(cmd.end(), args.begin(), args.end());
     cmd.insert(cmd.end(), {"--repeat", "1", "--no-stages"});
     std::vector<char *> argv;
@@ -138,25 +148,37 @@ double callgrind_instructions(const std::vector<std::string> &args, int n_frames
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, (dir + "/valgrind.log").c_str(), O_WRONLY | O_CREAT, 0600);
     pid_t pid;
     const int rc = posix_spawnp(&pid, "valgrind", &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     int status = 0;
-    if (rc != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        std::error_code ec;
-        fs::remove(out, ec);
-        return -1;
-    }
-    std::ifstream in(out);
-    std::string line;
+    std::string why;
     double total = -1;
-    while (std::getline(in, line))
-        if (line.rfind("summary:", 0) == 0)
-            total = std::strtod(line.c_str() + 8, nullptr);
-    std::error_code ec;
-    fs::remove(out, ec);
-    return total < 0 ? -1 : total / n_frames;
+    if (rc != 0) {
+        why = "valgrind not found";
+    } else if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        why = "the callgrind run failed";
+        std::ifstream log(dir + "/valgrind.log");
+        std::string line, last;
+        while (std::getline(log, line))
+            if (!line.empty())
+                last = line;
+        if (!last.empty())
+            why += " (" + last + ")";
+    } else {
+        std::ifstream in(out);
+        std::string line;
+        while (std::getline(in, line))
+            if (line.rfind("summary:", 0) == 0)
+                total = std::strtod(line.c_str() + 8, nullptr);
+        // 0: callgrind never entered gentrack_step (a stripped binary has no
+        // symbol to toggle on)
+        if (!(total > 0))
+            why = "callgrind counted nothing in gentrack_step (stripped binary?)";
+    }
+    fs::remove_all(dir, ec);
+    return why.empty() ? total / n_frames : fail(why);
 }
 
 double pct(std::vector<double> v, double q)
@@ -185,7 +207,7 @@ int main(int argc, char **argv)
             continue;
         }
         const bool flag = a == "--no-stages" || a == "--help" || a == "-h";
-        if (a != "--times") { // the child's times would overwrite this run's file
+        if (a != "--times") { // the child writes no --times file: only the timed runs do
             child_args.push_back(a);
             if (!flag && i + 1 < argc)
                 child_args.push_back(argv[i + 1]);

@@ -246,7 +246,8 @@ typedef struct gentrack_config {
 
     /* time and motion (beyond the paper; velocity_model = REGRESSION and coast_model = PAPER give
      * the paper's form, see docs/parameters.md) */
-    float frame_rate;           /* nominal frames per second; durations below are seconds */
+    float frame_rate;           /* nominal frames per second; durations below are seconds;
+                                   [GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX] */
     float max_coast_s;          /* a weak track is removed after coasting this long, whatever eq.7 says,
                                    (0, GENTRACK_MAX_COAST_S_LIMIT] */
     float report_coast_s;       /* a confirmed weak track is still reported while it has coasted at most
@@ -267,18 +268,19 @@ typedef struct gentrack_config {
     float velocity_noise_bound; /* U_V^max as a fraction of the previous box size, [0, 10] */
     float max_speed;            /* V^max: velocity bound in box sizes per second, [0, 1000] */
     float coast_spread;         /* U_X^max and U_V^max grow by this fraction per second a track has
-                                   coasted (its position grows uncertain; 0: the paper's fixed bounds) */
+                                   coasted (its position grows uncertain; 0: the paper's fixed bounds),
+                                   [0, 1000] */
 
     /* eq.2-4: PSO fitness */
     float fitness_history_weight;  /* sigma_h (eq.2): fitness against the previous optimal state;
-                                      the three fitness weights sum to 1 */
+                                      the three fitness weights are >= 0 and sum to 1 */
     float fitness_personal_weight; /* sigma_p: fitness against the particle's previous PSO update */
     float fitness_social_weight;   /* sigma_i: social fitness, away from neighbours (eq.4) */
     float fitness_appearance_weight; /* lambda_s (eq.3): appearance share of f (treated as 0 without
-                                      descriptors); + fitness_motion_weight = 1 */
+                                      descriptors); >= 0, + fitness_motion_weight = 1 */
     float fitness_motion_weight;   /* lambda_m (eq.3): motion share of f */
     float fitness_motion_range;    /* d_{o,m} (eq.3) as a multiple of the target's box diagonal, (0, 100] */
-    float social_position_weight;  /* xi_p (eq.4); + social_velocity_weight = 1 */
+    float social_position_weight;  /* xi_p (eq.4); >= 0, + social_velocity_weight = 1 */
     float social_velocity_weight;  /* xi_V (eq.4) */
     float neighbour_radius;     /* epsilon_nei (eq.4) as a multiple of the target's box diagonal, (0, 100] */
     float pso_cognitive;        /* PSO c1 (Clerc-Kennedy constriction, c1 + c2 > 4), [0, 10] */
@@ -286,10 +288,10 @@ typedef struct gentrack_config {
 
     /* eq.5-6: matching cost */
     float cost_motion_weight;   /* lambda_p (eq.5): weight of the particles' motion cost C_m; the three
-                                   cost weights sum to 1 */
+                                   cost weights are >= 0 and sum to 1 */
     float cost_confidence_weight; /* lambda_d (eq.5): weight of 1 - detection confidence */
     float cost_penalty_weight;  /* lambda_h (eq.5): weight of the track's penalty */
-    float cost_iou_weight;      /* sigma_u (eq.6): IoU share of C_m; + cost_distance_weight = 1 */
+    float cost_iou_weight;      /* sigma_u (eq.6): IoU share of C_m; >= 0, + cost_distance_weight = 1 */
     float cost_distance_weight; /* sigma_d (eq.6): centre distance share of C_m */
     float iou_height_weight;    /* eq.6 IoU: weight of the height-interval IoU against 2-D IoU, [0, 1] */
     float cost_ceiling;         /* pairs costing more stay unmatched, in (0, 1] */
