@@ -290,6 +290,143 @@ static void test_sum_tolerance(void **state)
     assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_COST_WEIGHTS);
 }
 
+/*
+ * Every float field with a range of its own, as gentrack.h documents it
+ * (written out here, not taken from the library): the edges, the floats
+ * just outside them, NaN and both infinities. A field whose low edge is
+ * excluded has lo_ok 0; pso_cognitive and pso_social at 0 break their
+ * documented sum above 4, so theirs is 0 too.
+ */
+typedef struct float_rule {
+    const char *name;
+    size_t off;
+    float lo, hi;
+    int lo_ok;
+    gentrack_status code;
+} float_rule;
+
+#define RULE(f, lo, hi, lo_ok, code) {#f, offsetof(gentrack_config, f), lo, hi, lo_ok, GENTRACK_ERR_CFG_##code}
+
+static const float_rule float_rules[] = {
+    RULE(weak_max_age_s, 0.0f, GENTRACK_MAX_COAST_S_LIMIT, 0, MAX_AGE),
+    RULE(frame_rate, GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX, 1, FRAME_RATE),
+    RULE(filter_gain_x, 0.0f, 1.0f, 0, MOTION_MODEL),
+    RULE(filter_gain_v, 0.0f, 1.0f, 1, MOTION_MODEL),
+    RULE(box_noise, 0.0f, 10.0f, 1, SAMPLING),
+    RULE(velocity_noise, 0.0f, 10.0f, 1, SAMPLING),
+    RULE(box_noise_bound, 0.0f, 10.0f, 1, SAMPLING),
+    RULE(velocity_noise_bound, 0.0f, 10.0f, 1, SAMPLING),
+    RULE(max_speed, 0.0f, 1000.0f, 1, SAMPLING),
+    RULE(coast_spread, 0.0f, 1000.0f, 1, SAMPLING),
+    RULE(fitness_motion_range, 0.0f, 100.0f, 0, FITNESS_WEIGHTS),
+    RULE(neighbour_radius, 0.0f, 100.0f, 0, SOCIAL),
+    RULE(pso_cognitive, 0.0f, 10.0f, 0, PSO_COEFFS),
+    RULE(pso_social, 0.0f, 10.0f, 0, PSO_COEFFS),
+    RULE(iou_height_weight, 0.0f, 1.0f, 1, MOTION_COST),
+    RULE(cost_ceiling, 0.0f, 1.0f, 0, COST_CEILING),
+    RULE(recovery_threshold, 0.0f, 1.0f, 1, WEAK_UPDATE),
+    RULE(global_best_trust, 0.0f, 1.0f, 1, WEAK_UPDATE),
+    RULE(entrance_penalty, 0.0f, 1.0f, 1, WEAK_UPDATE),
+    RULE(penalty_onset, 1.0f, 1000.0f, 0, WEAK_UPDATE),
+    RULE(neighbour_follow_cosine, -1.0f, 1.0f, 1, WEAK_UPDATE),
+    RULE(coast_min_speed, 0.0f, 1e6f, 1, WEAK_UPDATE),
+    RULE(grid_inflate, 0.0f, 4.0f, 1, GRID_INFLATE),
+    RULE(pair_radius, 1.0f, 100.0f, 0, MASK_RADIUS),
+    RULE(min_match_iou, 0.0f, 1.0f, 1, MASK_RADIUS),
+    RULE(birth_confidence, 0.0f, 1.0f, 1, LIFECYCLE),
+    RULE(report_penalty, 0.0f, 1.0f, 1, LIFECYCLE),
+    RULE(appearance_weight, 0.0f, 1.0f, 1, APPEARANCE),
+    RULE(appearance_distance, 0.0f, 2.0f, 0, APPEARANCE),
+    RULE(appearance_rate, 0.0f, 1.0f, 0, APPEARANCE),
+    RULE(reid_s, 0.0f, GENTRACK_MAX_COAST_S_LIMIT, 1, APPEARANCE),
+    RULE(reid_similarity, 0.0f, 1.0f, 1, APPEARANCE),
+    RULE(reid_radius, 0.0f, 100.0f, 0, APPEARANCE),
+};
+
+static gentrack_status validate_with(const float_rule *r, float v)
+{
+    gentrack_config c = base();
+    memcpy((char *)&c + r->off, &v, sizeof v);
+    return gentrack_config_validate(&c);
+}
+
+static void expect_rule(const float_rule *r, float v, gentrack_status want)
+{
+    const gentrack_status got = validate_with(r, v);
+    if (got != want)
+        fail_msg("%s = %g: status %d, want %d", r->name, (double)v, (int)got, (int)want);
+}
+
+static void test_every_float_range(void **state)
+{
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof float_rules / sizeof float_rules[0]; i++) {
+        const float_rule *r = &float_rules[i];
+        expect_rule(r, r->hi, GENTRACK_OK);
+        expect_rule(r, nextafterf(r->hi, HUGE_VALF), r->code);
+        expect_rule(r, r->lo, r->lo_ok ? GENTRACK_OK : r->code);
+        expect_rule(r, nextafterf(r->lo, HUGE_VALF), r->code == GENTRACK_ERR_CFG_PSO_COEFFS ? r->code : GENTRACK_OK);
+        expect_rule(r, nextafterf(r->lo, -HUGE_VALF), r->code);
+        expect_rule(r, NAN, r->code);
+        expect_rule(r, INFINITY, r->code);
+        expect_rule(r, -INFINITY, r->code);
+    }
+}
+
+/* The weight groups that must sum to one: each member non-negative and
+ * finite, the sum within 1e-4 of one. */
+static void test_every_sum_group(void **state)
+{
+    static const struct {
+        size_t off[3];
+        int n;
+        gentrack_status code;
+    } groups[] = {
+        {{offsetof(gentrack_config, noise_share), offsetof(gentrack_config, velocity_share)}, 2, GENTRACK_ERR_CFG_SAMPLING},
+        {{offsetof(gentrack_config, fitness_history_weight), offsetof(gentrack_config, fitness_personal_weight),
+          offsetof(gentrack_config, fitness_social_weight)}, 3, GENTRACK_ERR_CFG_PSO_WEIGHTS},
+        {{offsetof(gentrack_config, fitness_appearance_weight), offsetof(gentrack_config, fitness_motion_weight)}, 2,
+         GENTRACK_ERR_CFG_FITNESS_WEIGHTS},
+        {{offsetof(gentrack_config, social_position_weight), offsetof(gentrack_config, social_velocity_weight)}, 2,
+         GENTRACK_ERR_CFG_SOCIAL},
+        {{offsetof(gentrack_config, cost_motion_weight), offsetof(gentrack_config, cost_confidence_weight),
+          offsetof(gentrack_config, cost_penalty_weight)}, 3, GENTRACK_ERR_CFG_COST_WEIGHTS},
+        {{offsetof(gentrack_config, cost_iou_weight), offsetof(gentrack_config, cost_distance_weight)}, 2,
+         GENTRACK_ERR_CFG_MOTION_COST},
+    };
+    size_t g;
+    int m, k;
+    (void)state;
+    for (g = 0; g < sizeof groups / sizeof groups[0]; g++) {
+        for (m = 0; m < groups[g].n; m++) {
+            const float bad[] = {NAN, INFINITY, -INFINITY, -0.25f};
+            gentrack_config c = base();
+            float *w[3];
+            for (k = 0; k < groups[g].n; k++)
+                w[k] = (float *)((char *)&c + groups[g].off[k]);
+            /* all the weight on member m: valid */
+            for (k = 0; k < groups[g].n; k++)
+                *w[k] = k == m ? 1.0f : 0.0f;
+            assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+            *w[m] = 1.00005f; /* within 1e-4 */
+            assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+            *w[m] = 1.001f;
+            assert_int_equal(gentrack_config_validate(&c), groups[g].code);
+            *w[m] = 0.999f;
+            assert_int_equal(gentrack_config_validate(&c), groups[g].code);
+            for (k = 0; k < 4; k++) {
+                *w[m] = bad[k];
+                assert_int_equal(gentrack_config_validate(&c), groups[g].code);
+            }
+            /* a negative member balanced by another is still refused */
+            *w[m] = 1.25f;
+            *w[(m + 1) % groups[g].n] = -0.25f;
+            assert_int_equal(gentrack_config_validate(&c), groups[g].code);
+        }
+    }
+}
+
 static void test_strerror(void **state)
 {
     int s;
@@ -323,6 +460,7 @@ int main(void)
         cmocka_unit_test(test_weight_upper_bounds),
         cmocka_unit_test(test_time_and_motion),
         cmocka_unit_test(test_entrances),        cmocka_unit_test(test_sum_tolerance),
+        cmocka_unit_test(test_every_float_range), cmocka_unit_test(test_every_sum_group),
         cmocka_unit_test(test_strerror),         cmocka_unit_test(test_version),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
