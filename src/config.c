@@ -1,6 +1,7 @@
 /* Configuration defaults and validation. Defaults and their paper symbols are
  * listed in docs/parameters.md. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "gentrack/gentrack.h"
@@ -111,11 +112,6 @@ static int finite_nonneg(float x)
     return isfinite(x) && x >= 0.0f;
 }
 
-static int in_unit(float x)
-{
-    return isfinite(x) && x >= 0.0f && x <= 1.0f;
-}
-
 static int sums_to_one(float a, float b, float c)
 {
     return finite_nonneg(a) && finite_nonneg(b) && finite_nonneg(c) && fabsf(a + b + c - 1.0f) <= SUM_TOL;
@@ -129,6 +125,128 @@ static int in_range_u32(uint32_t x, uint32_t lo, uint32_t hi)
 static int in_range_f(float x, float lo, float hi)
 {
     return isfinite(x) && x >= lo && x <= hi;
+}
+
+/*
+ * The rules on the float (and enum) fields, in the order
+ * gentrack_config_validate checks them: the first one broken gives its code
+ * (docs/errors.md). A table of 4-byte rules read by one loop instead of a
+ * chain of calls: about 700 bytes less code on a Cortex-M7. Fields are
+ * named by their index in 4-byte words from the struct's start.
+ */
+enum rule_kind {
+    RULE_RANGE = 0,     /* a within [bound b, bound c], with the flags of b */
+    RULE_SUM_ONE = 1,   /* a, b (and c unless NO_FIELD) non-negative, summing to 1 */
+    RULE_ENUM = 2,      /* the uint32_t field a at most b */
+    RULE_SUM_ABOVE = 3  /* a + b above bound c */
+};
+#define RULE_CODE 0x3fu /* the status, below the kind */
+#define OPEN_LO 0x80u   /* RANGE: lo itself refused */
+#define ZERO_OK 0x40u   /* RANGE: 0 accepted besides [lo, hi] */
+#define HI_FIELD 0x20u  /* RANGE: c is the field holding hi, not a bound */
+#define BOUND 0x1fu
+#define NO_FIELD 0xffu
+
+typedef struct cfg_rule {
+    uint8_t kind_code; /* kind << 6 | status */
+    uint8_t a, b, c;
+} cfg_rule;
+
+enum { B_0, B_1, B_2, B_4, B_10, B_100, B_1000, B_1E6, B_M1, B_COAST, B_FPS_MIN, B_FPS_MAX };
+static const float rule_bounds[] = {
+    0.0f, 1.0f, 2.0f, 4.0f, 10.0f, 100.0f, 1000.0f, 1e6f, -1.0f,
+    GENTRACK_MAX_COAST_S_LIMIT, GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX,
+};
+
+/* every field a rule names has an index below NO_FIELD, every code fits RULE_CODE */
+typedef char rule_fields_fit[offsetof(gentrack_config, reid_radius) / 4u < NO_FIELD ? 1 : -1];
+typedef char rule_codes_fit[GENTRACK_STATUS_COUNT_ <= RULE_CODE + 1 ? 1 : -1];
+
+#define F(f) (uint8_t)(offsetof(gentrack_config, f) / 4u)
+#define RANGE(code, f, lo, hi) {(uint8_t)GENTRACK_ERR_CFG_##code, F(f), (uint8_t)(lo), (uint8_t)(hi)}
+#define SUM3(code, f1, f2, f3) {(uint8_t)(RULE_SUM_ONE << 6 | GENTRACK_ERR_CFG_##code), F(f1), F(f2), F(f3)}
+#define SUM2(code, f1, f2) {(uint8_t)(RULE_SUM_ONE << 6 | GENTRACK_ERR_CFG_##code), F(f1), F(f2), NO_FIELD}
+#define ENUM(code, f, max) {(uint8_t)(RULE_ENUM << 6 | GENTRACK_ERR_CFG_##code), F(f), (uint8_t)(max), 0}
+
+static const cfg_rule rules[] = {
+    RANGE(FRAME_RATE, frame_rate, B_FPS_MIN, B_FPS_MAX),
+    RANGE(MAX_COAST, max_coast_s, B_0 | OPEN_LO, B_COAST),
+    ENUM(MOTION_MODEL, velocity_model, GENTRACK_VELOCITY_REGRESSION),
+    ENUM(MOTION_MODEL, coast_model, GENTRACK_COAST_PAPER),
+    RANGE(MOTION_MODEL, filter_gain_x, B_0 | OPEN_LO, B_1),
+    RANGE(MOTION_MODEL, filter_gain_v, B_0, B_1),
+    /* eq.1 */
+    RANGE(SAMPLING, box_noise, B_0, B_10),
+    RANGE(SAMPLING, velocity_noise, B_0, B_10),
+    RANGE(SAMPLING, box_noise_bound, B_0, B_10),
+    RANGE(SAMPLING, velocity_noise_bound, B_0, B_10),
+    RANGE(SAMPLING, max_speed, B_0, B_1000),
+    SUM2(SAMPLING, noise_share, velocity_share),
+    RANGE(SAMPLING, coast_spread, B_0, B_1000),
+    /* eq.2-4 */
+    SUM3(PSO_WEIGHTS, fitness_history_weight, fitness_personal_weight, fitness_social_weight),
+    SUM2(FITNESS_WEIGHTS, fitness_appearance_weight, fitness_motion_weight),
+    RANGE(FITNESS_WEIGHTS, fitness_motion_range, B_0 | OPEN_LO, B_100),
+    SUM2(SOCIAL, social_position_weight, social_velocity_weight),
+    RANGE(SOCIAL, neighbour_radius, B_0 | OPEN_LO, B_100),
+    RANGE(PSO_COEFFS, pso_cognitive, B_0, B_10),
+    RANGE(PSO_COEFFS, pso_social, B_0, B_10),
+    {(uint8_t)(RULE_SUM_ABOVE << 6 | GENTRACK_ERR_CFG_PSO_COEFFS), F(pso_cognitive), F(pso_social), B_4},
+    /* eq.5-6 */
+    SUM3(COST_WEIGHTS, cost_motion_weight, cost_confidence_weight, cost_penalty_weight),
+    SUM2(MOTION_COST, cost_iou_weight, cost_distance_weight),
+    RANGE(MOTION_COST, iou_height_weight, B_0, B_1),
+    RANGE(COST_CEILING, cost_ceiling, B_0 | OPEN_LO, B_1),
+    /* eq.7-9 */
+    RANGE(WEAK_UPDATE, recovery_threshold, B_0, B_1),
+    RANGE(WEAK_UPDATE, global_best_trust, B_0, B_1),
+    RANGE(WEAK_UPDATE, entrance_penalty, B_0, B_1),
+    RANGE(WEAK_UPDATE, penalty_onset, B_1 | OPEN_LO, B_1000),
+    RANGE(WEAK_UPDATE, neighbour_follow_cosine, B_M1, B_1),
+    RANGE(WEAK_UPDATE, coast_min_speed, B_0, B_1E6),
+    /* eq.11-12 */
+    RANGE(GRID_INFLATE, grid_inflate, B_0, B_4),
+    RANGE(MASK_RADIUS, pair_radius, B_1 | OPEN_LO, B_100),
+    RANGE(MASK_RADIUS, size_gate, B_1 | ZERO_OK, B_100),
+    RANGE(MASK_RADIUS, min_match_iou, B_0, B_1),
+    RANGE(LIFECYCLE, birth_confidence, B_0, B_1),
+    RANGE(LIFECYCLE, report_penalty, B_0, B_1),
+    RANGE(LIFECYCLE, report_coast_s, B_0 | HI_FIELD, F(max_coast_s)),
+    RANGE(APPEARANCE, appearance_weight, B_0, B_1),
+    RANGE(APPEARANCE, appearance_distance, B_0 | OPEN_LO, B_2),
+    RANGE(APPEARANCE, appearance_rate, B_0 | OPEN_LO, B_1),
+    RANGE(APPEARANCE, reid_s, B_0, B_COAST),
+    RANGE(APPEARANCE, reid_similarity, B_0, B_1),
+    RANGE(APPEARANCE, reid_radius, B_0 | OPEN_LO, B_100),
+};
+
+static float field_f(const gentrack_config *cfg, uint32_t i)
+{
+    float v;
+    memcpy(&v, (const char *)cfg + 4u * i, sizeof v);
+    return v;
+}
+
+static int rule_holds(const gentrack_config *cfg, const cfg_rule *r)
+{
+    const float a = field_f(cfg, r->a);
+    uint32_t u;
+    switch (r->kind_code >> 6) {
+    case RULE_RANGE: {
+        const float lo = rule_bounds[r->b & BOUND];
+        const float hi = (r->b & HI_FIELD) ? field_f(cfg, r->c) : rule_bounds[r->c];
+        if ((r->b & ZERO_OK) && a == 0.0f)
+            return 1;
+        return in_range_f(a, lo, hi) && !((r->b & OPEN_LO) && a == lo);
+    }
+    case RULE_SUM_ONE:
+        return sums_to_one(a, field_f(cfg, r->b), r->c == NO_FIELD ? 0.0f : field_f(cfg, r->c));
+    case RULE_ENUM:
+        memcpy(&u, (const char *)cfg + 4u * r->a, sizeof u);
+        return u <= r->b;
+    default:
+        return a + field_f(cfg, r->b) > rule_bounds[r->c];
+    }
 }
 
 /* GENTRACK_ERR_UNSUPPORTED when a valid configuration needs a feature this
@@ -183,53 +301,9 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
         !in_range_u32(cfg->region_rows, 1, 16) || cfg->shared_top_n > gentrack_solver_side(cfg))
         return GENTRACK_ERR_CFG_ASSOC_MODE;
 
-    if (!in_range_f(cfg->frame_rate, GENTRACK_FRAME_RATE_MIN, GENTRACK_FRAME_RATE_MAX))
-        return GENTRACK_ERR_CFG_FRAME_RATE;
-    if (!in_range_f(cfg->max_coast_s, 0.0f, GENTRACK_MAX_COAST_S_LIMIT) || cfg->max_coast_s == 0.0f)
-        return GENTRACK_ERR_CFG_MAX_COAST;
-    if (cfg->velocity_model > GENTRACK_VELOCITY_REGRESSION || cfg->coast_model > GENTRACK_COAST_PAPER ||
-        !in_range_f(cfg->filter_gain_x, 0.0f, 1.0f) || cfg->filter_gain_x == 0.0f ||
-        !in_range_f(cfg->filter_gain_v, 0.0f, 1.0f))
-        return GENTRACK_ERR_CFG_MOTION_MODEL;
-    if (!in_range_f(cfg->box_noise, 0.0f, 10.0f) || !in_range_f(cfg->velocity_noise, 0.0f, 10.0f) ||
-        !in_range_f(cfg->box_noise_bound, 0.0f, 10.0f) || !in_range_f(cfg->velocity_noise_bound, 0.0f, 10.0f) ||
-        !in_range_f(cfg->max_speed, 0.0f, 1000.0f) || !sums_to_one(cfg->noise_share, cfg->velocity_share, 0.0f) ||
-        !in_range_f(cfg->coast_spread, 0.0f, 1000.0f))
-        return GENTRACK_ERR_CFG_SAMPLING;
-    if (!sums_to_one(cfg->fitness_history_weight, cfg->fitness_personal_weight, cfg->fitness_social_weight))
-        return GENTRACK_ERR_CFG_PSO_WEIGHTS;
-    if (!sums_to_one(cfg->fitness_appearance_weight, cfg->fitness_motion_weight, 0.0f) ||
-        !in_range_f(cfg->fitness_motion_range, 0.0f, 100.0f) || cfg->fitness_motion_range == 0.0f)
-        return GENTRACK_ERR_CFG_FITNESS_WEIGHTS;
-    if (!sums_to_one(cfg->social_position_weight, cfg->social_velocity_weight, 0.0f) ||
-        !in_range_f(cfg->neighbour_radius, 0.0f, 100.0f) || cfg->neighbour_radius == 0.0f)
-        return GENTRACK_ERR_CFG_SOCIAL;
-    if (!in_range_f(cfg->pso_cognitive, 0.0f, 10.0f) || !in_range_f(cfg->pso_social, 0.0f, 10.0f) ||
-        !(cfg->pso_cognitive + cfg->pso_social > 4.0f))
-        return GENTRACK_ERR_CFG_PSO_COEFFS;
-    if (!sums_to_one(cfg->cost_motion_weight, cfg->cost_confidence_weight, cfg->cost_penalty_weight))
-        return GENTRACK_ERR_CFG_COST_WEIGHTS;
-    if (!sums_to_one(cfg->cost_iou_weight, cfg->cost_distance_weight, 0.0f) || !in_unit(cfg->iou_height_weight))
-        return GENTRACK_ERR_CFG_MOTION_COST;
-    if (!in_unit(cfg->cost_ceiling) || cfg->cost_ceiling == 0.0f)
-        return GENTRACK_ERR_CFG_COST_CEILING;
-    if (!in_unit(cfg->recovery_threshold) || !in_unit(cfg->global_best_trust) || !in_unit(cfg->entrance_penalty) ||
-        !in_range_f(cfg->penalty_onset, 1.0f, 1000.0f) || cfg->penalty_onset == 1.0f ||
-        !in_range_f(cfg->neighbour_follow_cosine, -1.0f, 1.0f) || !in_range_f(cfg->coast_min_speed, 0.0f, 1e6f))
-        return GENTRACK_ERR_CFG_WEAK_UPDATE;
-    if (!in_range_f(cfg->grid_inflate, 0.0f, 4.0f))
-        return GENTRACK_ERR_CFG_GRID_INFLATE;
-    if (!in_range_f(cfg->pair_radius, 1.0f, 100.0f) || cfg->pair_radius == 1.0f ||
-        !(cfg->size_gate == 0.0f || in_range_f(cfg->size_gate, 1.0f, 100.0f)) || !in_unit(cfg->min_match_iou))
-        return GENTRACK_ERR_CFG_MASK_RADIUS;
-    if (!in_unit(cfg->birth_confidence) || !in_unit(cfg->report_penalty) ||
-        !in_range_f(cfg->report_coast_s, 0.0f, cfg->max_coast_s))
-        return GENTRACK_ERR_CFG_LIFECYCLE;
-    if (!in_range_f(cfg->appearance_weight, 0.0f, 1.0f) || !in_range_f(cfg->appearance_distance, 0.0f, 2.0f) ||
-        cfg->appearance_distance == 0.0f || !in_range_f(cfg->appearance_rate, 0.0f, 1.0f) ||
-        cfg->appearance_rate == 0.0f || !in_range_f(cfg->reid_s, 0.0f, GENTRACK_MAX_COAST_S_LIMIT) ||
-        !in_unit(cfg->reid_similarity) || !in_range_f(cfg->reid_radius, 0.0f, 100.0f) || cfg->reid_radius == 0.0f)
-        return GENTRACK_ERR_CFG_APPEARANCE;
+    for (i = 0; i < sizeof rules / sizeof rules[0]; i++)
+        if (!rule_holds(cfg, &rules[i]))
+            return (gentrack_status)(rules[i].kind_code & RULE_CODE);
     if (cfg->n_entrances > GENTRACK_MAX_ENTRANCES)
         return GENTRACK_ERR_CFG_ENTRANCES;
     for (i = 0; i < cfg->n_entrances; i++) {
