@@ -17,7 +17,8 @@
 #      its regression ceiling (the 28 KiB target reported), instructions per
 #      step reported; then the firmware profile (features left out, see
 #      docs/porting.md): its features suite on the host, its example's
-#      checksums equal to the full build's, its linked code within 28 KiB.
+#      checksums equal to the full build's, its linked code within 28 KiB;
+#      then what each switch saves on its own, reported.
 # Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
 # on the first failure; the last line counts the tests.
 set -eu
@@ -325,14 +326,16 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
             echo "over a Cortex-M7 budget: reported only for now (GENTRACK_ENFORCE_BUDGETS=1 fails on it)"
         fi
 
-        # The firmware profile (docs/porting.md, "Leaving features out"): the
-        # library without appearance, groups, camera motion, global
-        # association and status strings. Its example must give the full
-        # build's checksums (none of those changes the ids or boxes of this
-        # motion-only, clustered scene), its features suite must pass on the
-        # host, and the library code the example links must fit CODE_BUDGET:
-        # both hard failures.
-        fw="-Dstatus_strings=false -Dleave_out=appearance,groups,camera,global_assoc"
+        # The firmware profile (docs/porting.md, "Leaving features out"): a
+        # robot's firmware keeps camera motion, groups, classes, time, track
+        # history and save/restore, and leaves out the appearance descriptors,
+        # the global association mode (the paper's ablation baseline) and the
+        # status sentences. Its example must give the full build's checksums
+        # (none of those changes the ids or boxes of this motion-only,
+        # clustered scene), its features suite must pass on the host, and
+        # the library code the example links must fit CODE_BUDGET: both
+        # hard failures.
+        fw="-Dstatus_strings=false -Dleave_out=appearance,global_assoc"
         # shellcheck disable=SC2086
         setup "$root/arm-fw" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
             -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true $fw
@@ -360,6 +363,18 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
         fi
         echo "  within CODE_BUDGET=$CODE_BUDGET"
         passed=$((passed + 1))
+
+        # What each switch saves on its own, left out of the full library:
+        # the library code the example links, reported (docs/memory.md).
+        echo "Cortex-M7 library code each switch saves, left out of the full build alone ($lib_code bytes):"
+        for sw in appearance groups camera global_assoc status_strings; do
+            if [ "$sw" = status_strings ]; then opt=-Dstatus_strings=false; else opt=-Dleave_out=$sw; fi
+            setup "$root/arm-no-$sw" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
+                -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true "$opt"
+            ninja -C "$root/arm-no-$sw" examples/cortex-m7/gentrack-m7.elf >/dev/null
+            sw_code=$(linked_sizes "$root/arm-no-$sw/examples/cortex-m7/gentrack-m7.map" | cut -d ' ' -f 1)
+            echo "  $opt: $sw_code bytes, $((lib_code - sw_code)) saved"
+        done
     else
         echo "qemu-system-arm not installed: skipped the Cortex-M7 example (run .ci/install-deps.sh)"
         skipped=$((skipped + 1))
