@@ -332,16 +332,17 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
         # the global association mode (the paper's ablation baseline) and the
         # status sentences. Its example must give the full build's checksums
         # (none of those changes the ids or boxes of this motion-only,
-        # clustered scene), its features suite must pass on the host, and
-        # the library code the example links must fit CODE_BUDGET: both
-        # hard failures.
+        # clustered scene) and the library code it links must fit
+        # CODE_BUDGET: both hard failures. The features suite runs on the
+        # host with every switch left out, so each one's refusals are tested.
         fw="-Dstatus_strings=false -Dleave_out=appearance,global_assoc"
+        all_out="-Dstatus_strings=false -Dleave_out=appearance,groups,camera,global_assoc"
         # shellcheck disable=SC2086
         setup "$root/arm-fw" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
             -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true $fw
         ninja -C "$root/arm-fw"
         # shellcheck disable=SC2086
-        setup "$root/fw" -Dbuildtype=release -Dtests=enabled -Dtools=disabled -Dexamples=enabled $fw
+        setup "$root/fw" -Dbuildtype=release -Dtests=enabled -Dtools=disabled -Dexamples=enabled $all_out
         ninja -C "$root/fw"
         run_suite "$root/fw"
         fwm7=$root/arm-fw/examples/cortex-m7
