@@ -16,8 +16,9 @@
 #      on the target and from the static call graph) within 1 KiB, code within
 #      its regression ceiling (the 28 KiB target reported), instructions per
 #      step reported; then the firmware profile (features left out, see
-#      docs/porting.md): its features suite on the host, its example's
-#      checksums equal to the full build's, its linked code within 28 KiB;
+#      docs/porting.md): its example's checksums equal to the full build's,
+#      its linked code within 28 KiB, and the features suite on the host
+#      with every switch left out;
 #      then what each switch saves on its own, reported.
 # Build folders go under ${GENTRACK_BUILD_ROOT:-build-tests}. Exits non-zero
 # on the first failure; the last line counts the tests.
