@@ -74,185 +74,199 @@ static void layout_size(layout_ctx *c, size_t off, size_t v)
     layout_member(c, off, &v, sizeof(v));
 }
 
-/* One sub-object of count elements when cond holds (else no space and a
- * NULL member), one function per element type, so each pointer is stored
- * as a pointer of its member's type. */
-#define LAYOUT_TAKER(name, type)                                                                             \
-    static void name(layout_ctx *c, size_t off, int cond, size_t count)                                      \
-    {                                                                                                        \
-        type *p = cond ? GENTRACK_TAKE(c->l, type, count) : NULL;                                            \
-        layout_member(c, off, &p, sizeof(p));                                                                \
-    }
-LAYOUT_TAKER(take_f32, float)
-LAYOUT_TAKER(take_u32, uint32_t)
-LAYOUT_TAKER(take_i32, int32_t)
-LAYOUT_TAKER(take_u16, uint16_t)
-LAYOUT_TAKER(take_u8, uint8_t)
-LAYOUT_TAKER(take_u64, uint64_t)
-LAYOUT_TAKER(take_box, gentrack_box)
-LAYOUT_TAKER(take_rect, gentrack_rect)
-LAYOUT_TAKER(take_pair, gentrack_pair)
-LAYOUT_TAKER(take_cell_rect, gentrack_cell_rect)
-LAYOUT_TAKER(take_cluster, gentrack_cluster)
-LAYOUT_TAKER(take_group_event, gentrack_group_event)
-LAYOUT_TAKER(take_track, gentrack_track)
-LAYOUT_TAKER(take_event, gentrack_event)
+/* How many elements a sub-object holds, by name (count_of). The limits
+ * keep every product far from overflow. */
+enum layout_count {
+    N_T, N_4T, N_3T, N_T1, N_TH, N_TA, N_TNEI, N_TK, N_GROUPS,      /* per track */
+    N_D, N_DA, N_DCL, N_TD, N_MAXTD,                                 /* per detection */
+    N_S, N_TS, N_SW, N_TSA, N_MAXTSD, N_CHUNK, N_SWARM_FLAG,         /* particles */
+    N_K, N_KA, N_KAKA, N_WS, N_GROUP_EVENTS,                         /* association */
+    N_COUNTS
+};
 
-/* the solver workspace: bytes, held as void * */
-static void take_bytes(layout_ctx *c, size_t off, size_t n)
-{
-    void *p = gentrack_layout_take(c->l, n, 1);
-    layout_member(c, off, &p, sizeof(p));
-}
+/* When a sub-object exists (else it takes no space and its member is NULL). */
+enum layout_cond { C_ALWAYS, C_DESC, C_GLOBAL, C_CLUSTER };
+
+/* What a member holds: a pointer to elements of one type (so each pointer
+ * is stored as a pointer of its member's own type), or a constant. */
+enum layout_elem {
+    E_F32, E_U32, E_I32, E_U16, E_U8, E_U64, E_BOX, E_RECT, E_PAIR, E_CELL_RECT, E_CLUSTER, E_GROUP_EVENT,
+    E_TRACK, E_EVENT,
+    E_BYTES,    /* the solver workspace: bytes, held as void * */
+    E_CONST_U32, E_CONST_SIZE
+};
+
+/* One member of the header: where it is, what it holds, how many, when. */
+typedef struct layout_item {
+    uint16_t at;  /* offsetof(gentrack_tracker, member) */
+    uint8_t elem; /* enum layout_elem */
+    uint8_t count_cond; /* enum layout_count | enum layout_cond << 6 */
+} layout_item;
+
+typedef char header_offsets_fit[sizeof(gentrack_tracker) <= 0xffffu && N_COUNTS <= 64 ? 1 : -1];
 
 #define AT(member) offsetof(gentrack_tracker, member)
+#define ITEM(member, elem, count, cond) {(uint16_t)AT(member), (uint8_t)(elem), (uint8_t)((count) | (cond) << 6)}
+#define ALL(member, elem, count) ITEM(member, elem, count, C_ALWAYS)
+#define CL(member, elem, count) ITEM(member, elem, count, C_CLUSTER)
+#define PARTICLE_STATE(k)                                                                                    \
+    ALL(particles.x[k], E_F32, N_TS), ALL(particles.vx[k], E_F32, N_SW), ALL(particles.bx[k], E_F32, N_SW),  \
+        ALL(particles.prev_x[k], E_F32, N_SW)
 
-static void layout_tracks(layout_ctx *c, const gentrack_config *cfg)
-{
-    const size_t T = cfg->max_targets, H = cfg->history_len, A = cfg->descriptor_len;
-    layout_u32(c, AT(tracks.cap), (uint32_t)T);
-    take_u32(c, AT(tracks.id), 1, T);
-    take_box(c, AT(tracks.box), 1, T);
-    take_box(c, AT(tracks.prev), 1, T);
-    take_box(c, AT(tracks.pred), 1, T);
-    take_f32(c, AT(tracks.vel), 1, 4 * T);
-    take_f32(c, AT(tracks.pen), 1, T);
-    take_f32(c, AT(tracks.age), 1, T);
-    take_f32(c, AT(tracks.conf), 1, T);
-    take_u32(c, AT(tracks.hits), 1, T);
-    take_u32(c, AT(tracks.unmatched), 1, T);
-    take_f32(c, AT(tracks.lost), 1, T);
-    take_i32(c, AT(tracks.det), 1, T);
-    take_i32(c, AT(tracks.cls), 1, T);
-    take_u8(c, AT(tracks.kind), 1, T);
-    take_u8(c, AT(tracks.confirmed), 1, T);
-    take_u32(c, AT(tracks.cluster), 1, T);
-    take_u32(c, AT(tracks.group), 1, T);
-    take_box(c, AT(tracks.hist), 1, T * H);
-    take_u32(c, AT(tracks.hist_len), 1, T);
-    take_u32(c, AT(tracks.hist_head), 1, T);
-    take_box(c, AT(tracks.gbest), 1, T);
-    take_f32(c, AT(tracks.gbest_fit), 1, T);
-    take_f32(c, AT(tracks.ref_desc), A, T * A);
-    take_u8(c, AT(tracks.has_ref), 1, T);
-    take_u16(c, AT(tracks.nei), 1, T * GENTRACK_MAX_NEIGHBOURS);
-    take_u8(c, AT(tracks.n_nei), 1, T);
-    take_u32(c, AT(tracks.by_u), 1, T);
-    take_f32(c, AT(tracks.key_u), 1, T);
-}
+/* The arena in order, after the header and before the grid. Global mode
+ * solves one masked problem, so its solver takes every track and every
+ * detection; the cluster modes take solver_capacity plus the sparse pair
+ * pool and the cluster tables. The swarm state covers every track only when
+ * the batched describe callback needs it (see state.h). Groups: each kept
+ * per cluster (<= T) or per previous group (<= T); group events: formed +
+ * split <= groups <= T / 2, merged + dissolved <= previous groups <= T / 2,
+ * joined and left <= one each per track: 3 T. */
+static const layout_item items_before_grid[] = {
+    /* tracks */
+    ALL(tracks.cap, E_CONST_U32, N_T), ALL(tracks.id, E_U32, N_T), ALL(tracks.box, E_BOX, N_T),
+    ALL(tracks.prev, E_BOX, N_T), ALL(tracks.pred, E_BOX, N_T), ALL(tracks.vel, E_F32, N_4T),
+    ALL(tracks.pen, E_F32, N_T), ALL(tracks.age, E_F32, N_T), ALL(tracks.conf, E_F32, N_T),
+    ALL(tracks.hits, E_U32, N_T), ALL(tracks.unmatched, E_U32, N_T), ALL(tracks.lost, E_F32, N_T),
+    ALL(tracks.det, E_I32, N_T), ALL(tracks.cls, E_I32, N_T), ALL(tracks.kind, E_U8, N_T),
+    ALL(tracks.confirmed, E_U8, N_T), ALL(tracks.cluster, E_U32, N_T), ALL(tracks.group, E_U32, N_T),
+    ALL(tracks.hist, E_BOX, N_TH), ALL(tracks.hist_len, E_U32, N_T), ALL(tracks.hist_head, E_U32, N_T),
+    ALL(tracks.gbest, E_BOX, N_T), ALL(tracks.gbest_fit, E_F32, N_T), ITEM(tracks.ref_desc, E_F32, N_TA, C_DESC),
+    ALL(tracks.has_ref, E_U8, N_T), ALL(tracks.nei, E_U16, N_TNEI), ALL(tracks.n_nei, E_U8, N_T),
+    ALL(tracks.by_u, E_U32, N_T), ALL(tracks.key_u, E_F32, N_T),
+    /* particles */
+    ALL(particles.per_target, E_CONST_U32, N_S), ALL(particles.swarm_per_track, E_CONST_U32, N_SWARM_FLAG),
+    PARTICLE_STATE(0), PARTICLE_STATE(1), PARTICLE_STATE(2), PARTICLE_STATE(3),
+    ALL(particles.bfit, E_F32, N_SW), ALL(particles.chunk, E_F32, N_CHUNK),
+    ITEM(particles.desc, E_F32, N_TSA, C_DESC), ITEM(particles.prev_desc, E_F32, N_TSA, C_DESC),
+    ITEM(boxes, E_RECT, N_MAXTSD, C_DESC),
+    /* detections */
+    ALL(dets.cap, E_CONST_U32, N_D), ALL(dets.box, E_BOX, N_D), ALL(dets.conf, E_F32, N_D),
+    ALL(dets.cls, E_I32, N_D), ALL(dets.src, E_U32, N_D), ALL(dets.track, E_I32, N_D),
+    ITEM(dets.desc, E_F32, N_DA, C_DESC), ALL(dets.has_desc, E_U8, N_D), ALL(det_heap, E_U32, N_D),
+    /* association */
+    ALL(assoc.K, E_CONST_U32, N_KA), ITEM(assoc.uf, E_U32, N_TD, C_GLOBAL), ITEM(assoc.next, E_U32, N_TD, C_GLOBAL),
+    ITEM(assoc.head, E_U32, N_TD, C_GLOBAL), ALL(assoc.rows, E_U32, N_KA), ALL(assoc.cols, E_U32, N_KA),
+    ALL(assoc.row_to_col, E_I32, N_KA), ALL(assoc.cost, E_F32, N_KAKA), ALL(assoc.det_r, E_F32, N_D),
+    ALL(assoc.row_det, E_U32, N_KA), ALL(assoc.row_pos, E_U32, N_KA), ALL(assoc.row_cost, E_F32, N_KA),
+    ALL(assoc.ws, E_BYTES, N_WS), ALL(assoc.ws_size, E_CONST_SIZE, N_WS), CL(assoc.pairs, E_PAIR, N_TK),
+    CL(assoc.pair_off, E_U32, N_T1), CL(assoc.rowmin, E_F32, N_K), CL(assoc.rowarg, E_I32, N_K),
+    CL(assoc.rep, E_F32, N_DCL), CL(assoc.plain, E_F32, N_DCL), CL(assoc.keep, E_U32, N_D),
+    /* clusters */
+    ALL(clusters.cap, E_CONST_U32, N_T), ALL(clusters.K, E_CONST_U32, N_K), CL(clusters.trk_off, E_U32, N_T1),
+    CL(clusters.trk_idx, E_U32, N_T), CL(clusters.det_off, E_U32, N_T1), CL(clusters.det_n, E_U32, N_T),
+    CL(clusters.det_idx, E_U32, N_DCL), CL(clusters.det_cl, E_U32, N_DCL), CL(clusters.det_ncl, E_U8, N_D),
+    CL(clusters.rect, E_F32, N_4T), CL(clusters.split, E_U8, N_T), CL(clusters.first_part, E_U32, N_GROUPS),
+    CL(clusters.n_parts, E_U32, N_GROUPS), CL(clusters.key, E_U32, N_T), CL(clusters.cells, E_CELL_RECT, N_T),
+    CL(clusters.trk_label, E_U32, N_T), CL(clusters.by_x, E_U32, N_T), CL(clusters.coord, E_F32, N_MAXTD),
+    CL(clusters.out, E_CLUSTER, N_T),
+    /* groups */
+    CL(groups.prev, E_U32, N_T), CL(groups.kept, E_U8, N_T), CL(groups.fate, E_U32, N_T),
+    CL(groups.keys, E_U64, N_T), CL(groups.best, E_U32, N_T), CL(groups.best_n, E_U32, N_T),
+    CL(groups.gid, E_U32, N_T), ALL(group_event_cap, E_CONST_U32, N_GROUP_EVENTS),
+    CL(out_group_events, E_GROUP_EVENT, N_3T),
+};
 
-/* The swarm state covers every track only when the batched describe
- * callback needs it (see state.h). */
-static void layout_particles(layout_ctx *c, const gentrack_config *cfg)
-{
-    const size_t T = cfg->max_targets, S = cfg->particles, A = cfg->descriptor_len, D = cfg->max_detections;
-    const size_t TS = T * S; /* limits keep this far from overflow */
-    const size_t SW = A ? TS : S;
-    int k;
-    layout_u32(c, AT(particles.per_target), (uint32_t)S);
-    layout_u32(c, AT(particles.swarm_per_track), A ? 1u : 0u);
-    for (k = 0; k < 4; k++) {
-        take_f32(c, AT(particles.x) + k * sizeof(float *), 1, TS);
-        take_f32(c, AT(particles.vx) + k * sizeof(float *), 1, SW);
-        take_f32(c, AT(particles.bx) + k * sizeof(float *), 1, SW);
-        take_f32(c, AT(particles.prev_x) + k * sizeof(float *), 1, SW);
-    }
-    take_f32(c, AT(particles.bfit), 1, SW);
-    take_f32(c, AT(particles.chunk), 1, 8u * GENTRACK_PARTICLE_CHUNK);
-    take_f32(c, AT(particles.desc), A, TS * A);
-    take_f32(c, AT(particles.prev_desc), A, TS * A);
-    take_rect(c, AT(boxes), A, TS > D ? TS : D);
-}
+/* ... and after it: events one frame can produce (event_capacity). */
+static const layout_item items_after_grid[] = {
+    ALL(remove, E_U8, N_T), ALL(out_tracks, E_TRACK, N_T), ALL(event_cap, E_CONST_U32, N_4T),
+    ALL(out_events, E_EVENT, N_4T),
+};
 
-static void layout_dets(layout_ctx *c, const gentrack_config *cfg)
+/* The number of elements one count names, for this config (computed per
+ * item rather than kept in a table: the walk's stack stays small). */
+static size_t count_of(const gentrack_config *cfg, uint32_t count)
 {
-    const size_t D = cfg->max_detections, A = cfg->descriptor_len;
-    layout_u32(c, AT(dets.cap), (uint32_t)D);
-    take_box(c, AT(dets.box), 1, D);
-    take_f32(c, AT(dets.conf), 1, D);
-    take_i32(c, AT(dets.cls), 1, D);
-    take_u32(c, AT(dets.src), 1, D);
-    take_i32(c, AT(dets.track), 1, D);
-    take_f32(c, AT(dets.desc), A, D * A);
-    take_u8(c, AT(dets.has_desc), 1, D);
-    take_u32(c, AT(det_heap), 1, D);
-}
-
-/* Global mode solves one masked problem, so its solver must take every
- * track and every detection; the cluster modes need solver_capacity plus
- * the sparse pair pool and the cluster tables. */
-static void layout_assoc(layout_ctx *c, const gentrack_config *cfg)
-{
-    const size_t T = cfg->max_targets, D = cfg->max_detections, K = gentrack_solver_side(cfg);
-    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL, cl = !global;
+    const size_t T = cfg->max_targets, D = cfg->max_detections, S = cfg->particles, A = cfg->descriptor_len;
+    const size_t TS = T * S, K = gentrack_solver_side(cfg);
+    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
     const size_t KA = global ? (T > D ? T : D) : K;
-    const size_t ws_size = gentrack_assign_workspace_size((uint32_t)KA, (uint32_t)KA);
-    layout_u32(c, AT(assoc.K), (uint32_t)KA);
-    take_u32(c, AT(assoc.uf), global, T + D);
-    take_u32(c, AT(assoc.next), global, T + D);
-    take_u32(c, AT(assoc.head), global, T + D);
-    take_u32(c, AT(assoc.rows), 1, KA);
-    take_u32(c, AT(assoc.cols), 1, KA);
-    take_i32(c, AT(assoc.row_to_col), 1, KA);
-    take_f32(c, AT(assoc.cost), 1, KA * KA);
-    take_f32(c, AT(assoc.det_r), 1, D);
-    take_u32(c, AT(assoc.row_det), 1, KA);
-    take_u32(c, AT(assoc.row_pos), 1, KA);
-    take_f32(c, AT(assoc.row_cost), 1, KA);
-    if (ws_size == 0)
-        c->l->overflow = 1;
-    take_bytes(c, AT(assoc.ws), ws_size);
-    layout_size(c, AT(assoc.ws_size), ws_size);
-    take_pair(c, AT(assoc.pairs), cl, T * K);
-    take_u32(c, AT(assoc.pair_off), cl, T + 1);
-    take_f32(c, AT(assoc.rowmin), cl, K);
-    take_i32(c, AT(assoc.rowarg), cl, K);
-    take_f32(c, AT(assoc.rep), cl, D * GENTRACK_MAX_DET_CLUSTERS);
-    take_f32(c, AT(assoc.plain), cl, D * GENTRACK_MAX_DET_CLUSTERS);
-    take_u32(c, AT(assoc.keep), cl, D);
+    switch (count) {
+    case N_T: return T;
+    case N_4T: return event_capacity(cfg); /* 4 T */
+    case N_3T: return 3u * T;
+    case N_T1: return T + 1u;
+    case N_TH: return T * cfg->history_len;
+    case N_TA: return T * A;
+    case N_TNEI: return T * GENTRACK_MAX_NEIGHBOURS;
+    case N_TK: return T * K;
+    case N_GROUPS: return GENTRACK_CLUSTER_GROUPS(T);
+    case N_D: return D;
+    case N_DA: return D * A;
+    case N_DCL: return D * GENTRACK_MAX_DET_CLUSTERS;
+    case N_TD: return T + D;
+    case N_MAXTD: return T > D ? T : D;
+    case N_S: return S;
+    case N_TS: return TS;
+    case N_SW: return A ? TS : S;
+    case N_TSA: return TS * A;
+    case N_MAXTSD: return TS > D ? TS : D;
+    case N_CHUNK: return 8u * GENTRACK_PARTICLE_CHUNK;
+    case N_SWARM_FLAG: return A ? 1u : 0u;
+    case N_K: return K;
+    case N_KA: return KA;
+    case N_KAKA: return KA * KA;
+    case N_WS: return gentrack_assign_workspace_size((uint32_t)KA, (uint32_t)KA);
+    default: return global ? 0u : 3u * T; /* N_GROUP_EVENTS */
+    }
 }
 
-static void layout_clusters(layout_ctx *c, const gentrack_config *cfg)
+static const uint8_t elem_size[] = {
+    sizeof(float), sizeof(uint32_t), sizeof(int32_t), sizeof(uint16_t), sizeof(uint8_t), sizeof(uint64_t),
+    sizeof(gentrack_box), sizeof(gentrack_rect), sizeof(gentrack_pair), sizeof(gentrack_cell_rect),
+    sizeof(gentrack_cluster), sizeof(gentrack_group_event), sizeof(gentrack_track), sizeof(gentrack_event), 1u,
+};
+typedef char elem_sizes_fit[sizeof elem_size / sizeof elem_size[0] == E_BYTES + 1 && sizeof(gentrack_track) <= 255u &&
+                                    sizeof(gentrack_event) <= 255u && sizeof(gentrack_group_event) <= 255u &&
+                                    sizeof(gentrack_cluster) <= 255u
+                                ? 1
+                                : -1];
+
+/* Stores a taken pointer as a pointer of its member's own type. */
+#define STORE_AS(e, type)                                                                                    \
+    case e: {                                                                                                \
+        type *q = (type *)p;                                                                                 \
+        layout_member(c, off, &q, sizeof(q));                                                                \
+        return;                                                                                              \
+    }
+static void store_pointer(layout_ctx *c, size_t off, uint32_t elem, void *p)
 {
-    const size_t T = cfg->max_targets, D = cfg->max_detections, K = gentrack_solver_side(cfg);
-    const int cl = cfg->assoc_mode != GENTRACK_ASSOC_GLOBAL;
-    layout_u32(c, AT(clusters.cap), (uint32_t)T);
-    layout_u32(c, AT(clusters.K), (uint32_t)K);
-    take_u32(c, AT(clusters.trk_off), cl, T + 1);
-    take_u32(c, AT(clusters.trk_idx), cl, T);
-    take_u32(c, AT(clusters.det_off), cl, T + 1);
-    take_u32(c, AT(clusters.det_n), cl, T);
-    take_u32(c, AT(clusters.det_idx), cl, D * GENTRACK_MAX_DET_CLUSTERS);
-    take_u32(c, AT(clusters.det_cl), cl, D * GENTRACK_MAX_DET_CLUSTERS);
-    take_u8(c, AT(clusters.det_ncl), cl, D);
-    take_f32(c, AT(clusters.rect), cl, 4 * T);
-    take_u8(c, AT(clusters.split), cl, T);
-    take_u32(c, AT(clusters.first_part), cl, GENTRACK_CLUSTER_GROUPS(T));
-    take_u32(c, AT(clusters.n_parts), cl, GENTRACK_CLUSTER_GROUPS(T));
-    take_u32(c, AT(clusters.key), cl, T);
-    take_cell_rect(c, AT(clusters.cells), cl, T);
-    take_u32(c, AT(clusters.trk_label), cl, T);
-    take_u32(c, AT(clusters.by_x), cl, T);
-    take_f32(c, AT(clusters.coord), cl, T > D ? T : D);
-    take_cluster(c, AT(clusters.out), cl, T);
+    switch (elem) {
+        STORE_AS(E_F32, float)
+        STORE_AS(E_U32, uint32_t)
+        STORE_AS(E_I32, int32_t)
+        STORE_AS(E_U16, uint16_t)
+        STORE_AS(E_U8, uint8_t)
+        STORE_AS(E_U64, uint64_t)
+        STORE_AS(E_BOX, gentrack_box)
+        STORE_AS(E_RECT, gentrack_rect)
+        STORE_AS(E_PAIR, gentrack_pair)
+        STORE_AS(E_CELL_RECT, gentrack_cell_rect)
+        STORE_AS(E_CLUSTER, gentrack_cluster)
+        STORE_AS(E_GROUP_EVENT, gentrack_group_event)
+        STORE_AS(E_TRACK, gentrack_track)
+        STORE_AS(E_EVENT, gentrack_event)
+    default:
+        layout_member(c, off, &p, sizeof(p)); /* E_BYTES: void * */
+    }
 }
 
-/* Groups: each kept per cluster (<= T) or per previous group (<= T). Group
- * events: formed + split <= groups <= T / 2, merged + dissolved <= previous
- * groups <= T / 2, joined and left <= one each per track: 3 T. */
-static void layout_groups(layout_ctx *c, const gentrack_config *cfg)
+static void layout_items(layout_ctx *c, const gentrack_config *cfg, const layout_item *it, size_t n_items)
 {
-    const size_t T = cfg->max_targets;
-    const int cl = cfg->assoc_mode != GENTRACK_ASSOC_GLOBAL;
-    take_u32(c, AT(groups.prev), cl, T);
-    take_u8(c, AT(groups.kept), cl, T);
-    take_u32(c, AT(groups.fate), cl, T);
-    take_u64(c, AT(groups.keys), cl, T);
-    take_u32(c, AT(groups.best), cl, T);
-    take_u32(c, AT(groups.best_n), cl, T);
-    take_u32(c, AT(groups.gid), cl, T);
-    layout_u32(c, AT(group_event_cap), cl ? (uint32_t)(3u * T) : 0u);
-    take_group_event(c, AT(out_group_events), cl, 3u * T);
+    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
+    const int holds[4] = {1, cfg->descriptor_len > 0, global, !global}; /* by enum layout_cond */
+    size_t i;
+    for (i = 0; i < n_items; i++) {
+        const size_t off = it[i].at, count = count_of(cfg, it[i].count_cond & 63u);
+        const uint32_t elem = it[i].elem;
+        if (elem == E_CONST_U32) {
+            layout_u32(c, off, (uint32_t)count);
+        } else if (elem == E_CONST_SIZE) {
+            layout_size(c, off, count);
+        } else {
+            void *p = holds[it[i].count_cond >> 6] ? gentrack_layout_take(c->l, count, elem_size[elem]) : NULL;
+            store_pointer(c, off, elem, p);
+        }
+    }
 }
 
 /* The grid places into a small scratch in CHECK mode (it writes only its
@@ -277,24 +291,17 @@ static void layout_grid(layout_ctx *c, const gentrack_config *cfg)
 static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentrack_tracker *dst,
                            const gentrack_tracker *chk)
 {
-    const size_t T = cfg->max_targets;
     layout_ctx c;
     c.l = l;
     c.dst = dst;
     c.chk = chk;
+    if (count_of(cfg, N_WS) == 0)
+        l->overflow = 1;
     /* the header comes first, at the start of the arena */
     (void)GENTRACK_TAKE(l, gentrack_tracker, 1);
-    layout_tracks(&c, cfg);
-    layout_particles(&c, cfg);
-    layout_dets(&c, cfg);
-    layout_assoc(&c, cfg);
-    layout_clusters(&c, cfg);
-    layout_groups(&c, cfg);
+    layout_items(&c, cfg, items_before_grid, sizeof items_before_grid / sizeof items_before_grid[0]);
     layout_grid(&c, cfg);
-    take_u8(&c, AT(remove), 1, T);
-    take_track(&c, AT(out_tracks), 1, T);
-    layout_u32(&c, AT(event_cap), event_capacity(cfg));
-    take_event(&c, AT(out_events), 1, event_capacity(cfg));
+    layout_items(&c, cfg, items_after_grid, sizeof items_after_grid / sizeof items_after_grid[0]);
 }
 
 size_t gentrack_mem_size(const gentrack_config *cfg)
