@@ -172,41 +172,57 @@ static const layout_item items_after_grid[] = {
     ALL(out_events, E_EVENT, N_4T),
 };
 
-/* The number of elements one count names, for this config (computed per
- * item rather than kept in a table: the walk's stack stays small). */
-static size_t count_of(const gentrack_config *cfg, uint32_t count)
+/* The config's sizes every count is made of, computed once per walk. */
+typedef struct layout_dims {
+    size_t T, D, S, A, H, K, KA, ws, events;
+    int global;
+} layout_dims;
+
+static void dims_of(const gentrack_config *cfg, layout_dims *d)
 {
-    const size_t T = cfg->max_targets, D = cfg->max_detections, S = cfg->particles, A = cfg->descriptor_len;
-    const size_t TS = T * S, K = gentrack_solver_side(cfg);
-    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
-    const size_t KA = global ? (T > D ? T : D) : K;
+    d->T = cfg->max_targets;
+    d->D = cfg->max_detections;
+    d->S = cfg->particles;
+    d->A = cfg->descriptor_len;
+    d->H = cfg->history_len;
+    d->K = gentrack_solver_side(cfg);
+    d->global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
+    d->KA = d->global ? (d->T > d->D ? d->T : d->D) : d->K;
+    d->ws = gentrack_assign_workspace_size((uint32_t)d->KA, (uint32_t)d->KA);
+    d->events = event_capacity(cfg);
+}
+
+/* The number of elements one count names. */
+static size_t count_of(const layout_dims *d, uint32_t count)
+{
+    const size_t T = d->T, D = d->D, TS = d->T * d->S;
     switch (count) {
     case N_T: return T;
-    case N_4T: return event_capacity(cfg); /* 4 T */
+    case N_4T: return d->events; /* 4 T */
     case N_3T: return 3u * T;
     case N_T1: return T + 1u;
-    case N_TH: return T * cfg->history_len;
-    case N_TA: return T * A;
+    case N_TH: return T * d->H;
+    case N_TA: return T * d->A;
     case N_TNEI: return T * GENTRACK_MAX_NEIGHBOURS;
-    case N_TK: return T * K;
+    case N_TK: return T * d->K;
     case N_GROUPS: return GENTRACK_CLUSTER_GROUPS(T);
     case N_D: return D;
-    case N_DA: return D * A;
+    case N_DA: return D * d->A;
     case N_DCL: return D * GENTRACK_MAX_DET_CLUSTERS;
     case N_TD: return T + D;
     case N_MAXTD: return T > D ? T : D;
-    case N_S: return S;
+    case N_S: return d->S;
     case N_TS: return TS;
-    case N_SW: return A ? TS : S;
-    case N_TSA: return TS * A;
+    case N_SW: return d->A ? TS : d->S;
+    case N_TSA: return TS * d->A;
     case N_MAXTSD: return TS > D ? TS : D;
     case N_CHUNK: return 8u * GENTRACK_PARTICLE_CHUNK;
-    case N_SWARM_FLAG: return A ? 1u : 0u;
-    case N_K: return K;
-    case N_KA: return KA;
-    case N_KAKA: return KA * KA;
-    case N_WS: return gentrack_assign_workspace_size((uint32_t)KA, (uint32_t)KA);
-    default: return global ? 0u : 3u * T; /* N_GROUP_EVENTS */
+    case N_SWARM_FLAG: return d->A ? 1u : 0u;
+    case N_K: return d->K;
+    case N_KA: return d->KA;
+    case N_KAKA: return d->KA * d->KA;
+    case N_WS: return d->ws;
+    default: return d->global ? 0u : 3u * T; /* N_GROUP_EVENTS */
     }
 }
 
@@ -221,42 +237,58 @@ typedef char elem_sizes_fit[sizeof elem_size / sizeof elem_size[0] == E_BYTES + 
                                 ? 1
                                 : -1];
 
-/* Stores a taken pointer as a pointer of its member's own type. */
-#define STORE_AS(e, type)                                                                                    \
-    case e: {                                                                                                \
-        type *q = (type *)p;                                                                                 \
-        layout_member(c, off, &q, sizeof(q));                                                                \
-        return;                                                                                              \
-    }
+/* Stores a taken pointer as a pointer of its member's own type, through
+ * one union (one stack slot: a sanitizer's redzones are set up once). */
+#define STORE_AS(e, field)                                                                                   \
+    case e:                                                                                                  \
+        q.field = p;                                                                                         \
+        layout_member(c, off, &q.field, sizeof(q.field));                                                    \
+        return;
 static void store_pointer(layout_ctx *c, size_t off, uint32_t elem, void *p)
 {
+    union {
+        float *f32;
+        uint32_t *u32;
+        int32_t *i32;
+        uint16_t *u16;
+        uint8_t *u8;
+        uint64_t *u64;
+        gentrack_box *box;
+        gentrack_rect *rect;
+        gentrack_pair *pair;
+        gentrack_cell_rect *cell_rect;
+        gentrack_cluster *cluster;
+        gentrack_group_event *group_event;
+        gentrack_track *track;
+        gentrack_event *event;
+        void *bytes;
+    } q;
     switch (elem) {
-        STORE_AS(E_F32, float)
-        STORE_AS(E_U32, uint32_t)
-        STORE_AS(E_I32, int32_t)
-        STORE_AS(E_U16, uint16_t)
-        STORE_AS(E_U8, uint8_t)
-        STORE_AS(E_U64, uint64_t)
-        STORE_AS(E_BOX, gentrack_box)
-        STORE_AS(E_RECT, gentrack_rect)
-        STORE_AS(E_PAIR, gentrack_pair)
-        STORE_AS(E_CELL_RECT, gentrack_cell_rect)
-        STORE_AS(E_CLUSTER, gentrack_cluster)
-        STORE_AS(E_GROUP_EVENT, gentrack_group_event)
-        STORE_AS(E_TRACK, gentrack_track)
-        STORE_AS(E_EVENT, gentrack_event)
+        STORE_AS(E_F32, f32)
+        STORE_AS(E_U32, u32)
+        STORE_AS(E_I32, i32)
+        STORE_AS(E_U16, u16)
+        STORE_AS(E_U8, u8)
+        STORE_AS(E_U64, u64)
+        STORE_AS(E_BOX, box)
+        STORE_AS(E_RECT, rect)
+        STORE_AS(E_PAIR, pair)
+        STORE_AS(E_CELL_RECT, cell_rect)
+        STORE_AS(E_CLUSTER, cluster)
+        STORE_AS(E_GROUP_EVENT, group_event)
+        STORE_AS(E_TRACK, track)
+        STORE_AS(E_EVENT, event)
     default:
-        layout_member(c, off, &p, sizeof(p)); /* E_BYTES: void * */
+        STORE_AS(E_BYTES, bytes) /* the solver workspace: void * */
     }
 }
 
-static void layout_items(layout_ctx *c, const gentrack_config *cfg, const layout_item *it, size_t n_items)
+static void layout_items(layout_ctx *c, const layout_dims *d, const layout_item *it, size_t n_items)
 {
-    const int global = cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL;
-    const int holds[4] = {1, cfg->descriptor_len > 0, global, !global}; /* by enum layout_cond */
+    const int holds[4] = {1, d->A > 0, d->global, !d->global}; /* by enum layout_cond */
     size_t i;
     for (i = 0; i < n_items; i++) {
-        const size_t off = it[i].at, count = count_of(cfg, it[i].count_cond & 63u);
+        const size_t off = it[i].at, count = count_of(d, it[i].count_cond & 63u);
         const uint32_t elem = it[i].elem;
         if (elem == E_CONST_U32) {
             layout_u32(c, off, (uint32_t)count);
@@ -292,16 +324,18 @@ static void tracker_layout(gentrack_layout *l, const gentrack_config *cfg, gentr
                            const gentrack_tracker *chk)
 {
     layout_ctx c;
+    layout_dims d;
     c.l = l;
     c.dst = dst;
     c.chk = chk;
-    if (count_of(cfg, N_WS) == 0)
+    dims_of(cfg, &d);
+    if (d.ws == 0)
         l->overflow = 1;
     /* the header comes first, at the start of the arena */
     (void)GENTRACK_TAKE(l, gentrack_tracker, 1);
-    layout_items(&c, cfg, items_before_grid, sizeof items_before_grid / sizeof items_before_grid[0]);
+    layout_items(&c, &d, items_before_grid, sizeof items_before_grid / sizeof items_before_grid[0]);
     layout_grid(&c, cfg);
-    layout_items(&c, cfg, items_after_grid, sizeof items_after_grid / sizeof items_after_grid[0]);
+    layout_items(&c, &d, items_after_grid, sizeof items_after_grid / sizeof items_after_grid[0]);
 }
 
 size_t gentrack_mem_size(const gentrack_config *cfg)
@@ -415,13 +449,16 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
         return GENTRACK_ERR_NULL;
     if (trk->magic != GENTRACK_MAGIC || trk->arena != (const void *)trk)
         return GENTRACK_ERR_CORRUPT;
-    /* the size must follow from the stored config before any offset derived
-     * from it is trusted, so the walk below never reads past the arena */
-    if (gentrack_mem_size(&trk->cfg) != trk->arena_size)
+    /* the stored config must be one the layout can be derived from; then
+     * one walk checks, member by member, every pointer and constant the
+     * layout puts in the header, and that it ends at the arena's size. The
+     * walk never reads past arena_size, whatever the header says: each
+     * sub-object is taken only when it ends within that limit (arena.c), so
+     * no separate size walk is needed first. CHECK mode only reads the
+     * arena (the cast drops const for the walk's pointer arithmetic,
+     * nothing is written) */
+    if (gentrack_config_validate(&trk->cfg) != GENTRACK_OK)
         return GENTRACK_ERR_CORRUPT;
-    /* every pointer and constant must be what the layout puts there, member
-     * by member; CHECK mode only reads the arena (the cast drops const for
-     * the walk's pointer arithmetic, nothing is written) */
     gentrack_layout_begin(&l, GENTRACK_LAYOUT_CHECK, (void *)(uintptr_t)trk, trk->arena_size);
     tracker_layout(&l, &trk->cfg, NULL, trk);
     if (l.overflow || l.corrupt || l.used != trk->arena_size || l.objects != trk->sub_objects)
