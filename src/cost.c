@@ -121,12 +121,12 @@ static float fixed_order_sum(const float *v, uint32_t n)
  * every detection. It computes the same eq.6 quantities as
  * gentrack_motion_cost; the tests hold the two to 1e-5 of each other.
  */
-/* The body of gentrack_pair_costs (cloned: see GENTRACK_PARTICLE_KERNEL). */
-GENTRACK_PARTICLE_KERNEL static void pair_costs_k(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
-                                                  const gentrack_box *boxes, const float *conf, const uint32_t *idx,
-                                                  uint32_t n, float penalty, float *out)
+/* The body of gentrack_pair_costs for S particles per track. */
+static inline void pair_costs_s(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                                const gentrack_box *boxes, const float *conf, const uint32_t *idx, uint32_t n,
+                                float penalty, float *out, uint32_t S)
 {
-    const uint32_t S = p->per_target, base = t * S;
+    const uint32_t base = t * S;
     float terms[GENTRACK_PARTICLE_CHUNK];
     chunk_sizes z;
     uint32_t s, i;
@@ -151,6 +151,19 @@ GENTRACK_PARTICLE_KERNEL static void pair_costs_k(const gentrack_config *cfg, co
     }
     for (i = 0; i < n; i++)
         out[i] = cfg->cost_motion_weight * (out[i] / (float)S) + cfg->cost_confidence_weight * (1.0f - conf[idx[i]]) + cfg->cost_penalty_weight * penalty;
+}
+
+/* The body of gentrack_pair_costs (cloned: see GENTRACK_PARTICLE_KERNEL);
+ * one chunk per track (the default) gets its own copy with the loop bounds
+ * known to the compiler. */
+GENTRACK_PARTICLE_KERNEL static void pair_costs_k(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,
+                                                  const gentrack_box *boxes, const float *conf, const uint32_t *idx,
+                                                  uint32_t n, float penalty, float *out)
+{
+    if (p->per_target == GENTRACK_PARTICLE_CHUNK)
+        pair_costs_s(cfg, p, t, boxes, conf, idx, n, penalty, out, GENTRACK_PARTICLE_CHUNK);
+    else
+        pair_costs_s(cfg, p, t, boxes, conf, idx, n, penalty, out, p->per_target);
 }
 
 void gentrack_pair_costs(const gentrack_config *cfg, const gentrack_particles *p, uint32_t t,

@@ -301,10 +301,10 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
 }
 #endif
 
-static void update_gbest(const gentrack_pso_ctx *c, uint32_t t)
+static void update_gbest(const gentrack_pso_ctx *c, uint32_t t, uint32_t S)
 {
     const gentrack_particles *p = c->p;
-    const uint32_t S = p->per_target, base = gentrack_swarm_base(p, t);
+    const uint32_t base = gentrack_swarm_base(p, t);
     const float *f = p->bfit + base;
     float best = f[0];
     uint32_t s, b = 0;
@@ -332,9 +332,9 @@ static uint32_t chunk_len(uint32_t S, uint32_t s)
 
 /* A fresh swarm for track t: PSO velocities 0, personal bests and prior
  * positions at the sampled positions. */
-static void swarm_start(gentrack_particles *p, uint32_t t)
+static void swarm_start(gentrack_particles *p, uint32_t t, uint32_t S)
 {
-    const uint32_t S = p->per_target, i0 = t * S, w0 = gentrack_swarm_base(p, t);
+    const uint32_t i0 = t * S, w0 = gentrack_swarm_base(p, t);
     uint32_t s;
     int k;
     for (k = 0; k < 4; k++) {
@@ -347,17 +347,28 @@ static void swarm_start(gentrack_particles *p, uint32_t t)
     }
 }
 
-/* The body of gentrack_pso_init (cloned: see GENTRACK_PARTICLE_KERNEL). */
-GENTRACK_PARTICLE_KERNEL static void pso_init_k(const gentrack_pso_ctx *c, uint32_t t)
+/* The body of gentrack_pso_init for S particles per track. */
+static inline void pso_init_s(const gentrack_pso_ctx *c, uint32_t t, uint32_t S)
 {
-    const uint32_t S = c->p->per_target, w0 = gentrack_swarm_base(c->p, t);
+    const uint32_t w0 = gentrack_swarm_base(c->p, t);
     track_consts k;
     uint32_t s;
-    swarm_start(c->p, t);
+    swarm_start(c->p, t, S);
     consts_of(c, t, &k);
     for (s = 0; s < S; s += GENTRACK_PARTICLE_CHUNK)
         fitness_chunk(c, t, s, chunk_len(S, s), &k, 1, &c->p->bfit[w0 + s]);
-    update_gbest(c, t);
+    update_gbest(c, t, S);
+}
+
+/* The body of gentrack_pso_init (cloned: see GENTRACK_PARTICLE_KERNEL);
+ * one chunk per track (the default) gets its own copy with the loop bounds
+ * known to the compiler. */
+GENTRACK_PARTICLE_KERNEL static void pso_init_k(const gentrack_pso_ctx *c, uint32_t t)
+{
+    if (c->p->per_target == GENTRACK_PARTICLE_CHUNK)
+        pso_init_s(c, t, GENTRACK_PARTICLE_CHUNK);
+    else
+        pso_init_s(c, t, c->p->per_target);
 }
 
 void gentrack_pso_init(const gentrack_pso_ctx *c, uint32_t t)
@@ -404,11 +415,10 @@ static void move_chunk(const gentrack_pso_ctx *c, gentrack_particles *p, const f
                        &mc, gb[k], lim[k], k >= 2 ? GENTRACK_MIN_SIDE : -FLT_MAX);
 }
 
-/* The body of gentrack_pso_move (cloned: see GENTRACK_PARTICLE_KERNEL). */
-GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
+/* The body of gentrack_pso_move for S particles per track. */
+static inline void pso_move_s(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t, uint32_t S)
 {
     gentrack_particles *p = c->p;
-    const uint32_t S = p->per_target;
     const gentrack_box *g = &c->tr->gbest[t];
     const float gb[4] = {g->u, g->v, g->w, g->h};
     float lim[4], *r = p->chunk;
@@ -424,6 +434,15 @@ GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentr
         gentrack_lanes_unit(rng, r, 8u * m);
         move_chunk(c, p, gb, lim, r, t * S + s, gentrack_swarm_base(p, t) + s, m);
     }
+}
+
+/* The body of gentrack_pso_move (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
+{
+    if (c->p->per_target == GENTRACK_PARTICLE_CHUNK)
+        pso_move_s(c, rng, t, GENTRACK_PARTICLE_CHUNK);
+    else
+        pso_move_s(c, rng, t, c->p->per_target);
 }
 
 void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
@@ -448,10 +467,9 @@ static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint
         bfit[s] = f[s] > bfit[s] ? f[s] : bfit[s];
 }
 
-/* The body of gentrack_pso_evaluate (cloned: see GENTRACK_PARTICLE_KERNEL). */
-GENTRACK_PARTICLE_KERNEL static void pso_evaluate_k(const gentrack_pso_ctx *c, uint32_t t)
+/* The body of gentrack_pso_evaluate for S particles per track. */
+static inline void pso_evaluate_s(const gentrack_pso_ctx *c, uint32_t t, uint32_t S)
 {
-    const uint32_t S = c->p->per_target;
     float f[GENTRACK_PARTICLE_CHUNK];
     track_consts kc;
     uint32_t s;
@@ -461,7 +479,16 @@ GENTRACK_PARTICLE_KERNEL static void pso_evaluate_k(const gentrack_pso_ctx *c, u
         fitness_chunk(c, t, s, m, &kc, 0, f);
         keep_better(c->p, f, t * S + s, gentrack_swarm_base(c->p, t) + s, m);
     }
-    update_gbest(c, t);
+    update_gbest(c, t, S);
+}
+
+/* The body of gentrack_pso_evaluate (cloned: see GENTRACK_PARTICLE_KERNEL). */
+GENTRACK_PARTICLE_KERNEL static void pso_evaluate_k(const gentrack_pso_ctx *c, uint32_t t)
+{
+    if (c->p->per_target == GENTRACK_PARTICLE_CHUNK)
+        pso_evaluate_s(c, t, GENTRACK_PARTICLE_CHUNK);
+    else
+        pso_evaluate_s(c, t, c->p->per_target);
 }
 
 void gentrack_pso_evaluate(const gentrack_pso_ctx *c, uint32_t t)

@@ -63,12 +63,11 @@ static void sample_chunk(const gentrack_config *cfg, const float base[4], const 
     }
 }
 
-/* The body of gentrack_sample_particles (cloned: see GENTRACK_PARTICLE_KERNEL). */
-GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *cfg, gentrack_lanes *rng,
-                                                        const gentrack_box *x, const float v_frame[4],
-                                                        gentrack_particles *p, uint32_t t, float spread, float steps)
+/* The body of gentrack_sample_particles for S particles per track. */
+static inline void sample_particles_s(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
+                                      const float v_frame[4], gentrack_particles *p, uint32_t t, float spread,
+                                      float steps, uint32_t S)
 {
-    const uint32_t S = p->per_target;
     const float base[4] = {x->u, x->v, x->w, x->h};
     const float v[4] = {v_frame[0] * steps, v_frame[1] * steps, v_frame[2] * steps, v_frame[3] * steps};
     float *r = p->chunk;
@@ -87,6 +86,19 @@ GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *c
         gentrack_lanes_symmetric(rng, r, 8u * m);
         sample_chunk(cfg, base, v, &mb, r, p, t * S + s, m);
     }
+}
+
+/* The body of gentrack_sample_particles (cloned: see GENTRACK_PARTICLE_KERNEL);
+ * one chunk per track (the default) gets its own copy with the loop bounds
+ * known to the compiler. */
+GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *cfg, gentrack_lanes *rng,
+                                                        const gentrack_box *x, const float v_frame[4],
+                                                        gentrack_particles *p, uint32_t t, float spread, float steps)
+{
+    if (p->per_target == GENTRACK_PARTICLE_CHUNK)
+        sample_particles_s(cfg, rng, x, v_frame, p, t, spread, steps, GENTRACK_PARTICLE_CHUNK);
+    else
+        sample_particles_s(cfg, rng, x, v_frame, p, t, spread, steps, p->per_target);
 }
 
 void gentrack_sample_particles(const gentrack_config *cfg, gentrack_lanes *rng, const gentrack_box *x,
