@@ -62,6 +62,7 @@ typedef struct chunk_sizes {
 static void sizes_of(const float *restrict pw, const float *restrict ph, uint32_t m, chunk_sizes *restrict z)
 {
     uint32_t s;
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++) {
         z->hw[s] = 0.5f * pw[s];
         z->hh[s] = 0.5f * ph[s];
@@ -76,6 +77,7 @@ static void particle_terms(const float *restrict pu, const float *restrict pv, c
     const float du0 = dc->u, dv0 = dc->v, dx1 = dc->dx1, dx0 = -dx1, dy1 = dc->dy1, dy0 = -dy1;
     const float darea = dc->area, ddiag = dc->diag;
     uint32_t s;
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++) {
         const float du = pu[s] - du0, dv = pv[s] - dv0;
         const float x0 = du - z->hw[s], x1 = du + z->hw[s];
@@ -160,7 +162,7 @@ GENTRACK_PARTICLE_KERNEL static void pair_costs_k(const gentrack_config *cfg, co
                                                   const gentrack_box *boxes, const float *conf, const uint32_t *idx,
                                                   uint32_t n, float penalty, float *out)
 {
-    if (p->per_target == GENTRACK_PARTICLE_CHUNK)
+    if (GENTRACK_CHUNK_COPY && p->per_target == GENTRACK_PARTICLE_CHUNK)
         pair_costs_s(cfg, p, t, boxes, conf, idx, n, penalty, out, GENTRACK_PARTICLE_CHUNK);
     else
         pair_costs_s(cfg, p, t, boxes, conf, idx, n, penalty, out, p->per_target);

@@ -180,16 +180,19 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
     uint32_t k, s;
 
     if (n == 0) {
+        GENTRACK_VECTOR_LOOP
         for (s = 0; s < m; s++)
             out[s] = 1.0f;
         return;
     }
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++)
         sp[s] = sv[s] = 0.0f;
     for (k = 0; k < n; k++) {
         const uint32_t j = nei[k];
         const float ju = tr->box[j].u, jv = tr->box[j].v;
         const float ku = tr->vel[4 * j] * c->steps, kv = tr->vel[4 * j + 1] * c->steps;
+        GENTRACK_VECTOR_LOOP
         for (s = 0; s < m; s++) {
             const float du = xu[s] - ju, dv = xv[s] - jv;
             const float wu = (xu[s] - mu) - ku, wv = (xv[s] - mv) - kv;
@@ -199,6 +202,7 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
             sv[s] += q < 1.0f ? q : 1.0f;
         }
     }
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++)
         out[s] = (cfg->social_position_weight * sp[s] + cfg->social_velocity_weight * sv[s]) / (float)n;
 }
@@ -220,6 +224,7 @@ static void motion_to_box(const chunk_pos *pos, uint32_t m, const gentrack_box *
 {
     const float r0 = ref->u, r1 = ref->v, r2 = ref->w, r3 = ref->h;
     uint32_t s;
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++) {
         const float e0 = pos->x[0][s] - r0, e1 = pos->x[1][s] - r1;
         const float e2 = pos->x[2][s] - r2, e3 = pos->x[3][s] - r3;
@@ -231,6 +236,7 @@ static void motion_to_box(const chunk_pos *pos, uint32_t m, const gentrack_box *
 static void motion_to_each(const chunk_pos *pos, const chunk_pos *ref, uint32_t m, float d_om, float *out)
 {
     uint32_t s;
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++) {
         const float e0 = pos->x[0][s] - ref->x[0][s], e1 = pos->x[1][s] - ref->x[1][s];
         const float e2 = pos->x[2][s] - ref->x[2][s], e3 = pos->x[3][s] - ref->x[3][s];
@@ -271,14 +277,17 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
         motion_to_box(&pos, m, &c->tr->pred[t], kc->d_om, fh);
         /* a fresh swarm sits on its prior positions: f_m(0) = 1 exactly */
         if (at_prior)
+            GENTRACK_VECTOR_LOOP
             for (s = 0; s < m; s++)
                 fp[s] = 1.0f;
         else
             motion_to_each(&pos, &prev, m, kc->d_om, fp);
     } else {
+        GENTRACK_VECTOR_LOOP
         for (s = 0; s < m; s++)
             fh[s] = fp[s] = 0.0f;
     }
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++) {
         fh[s] *= lm;
         fp[s] *= lm;
@@ -286,6 +295,7 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
     if (GENTRACK_HAS_APPEARANCE && c->fitness_appearance_weight > 0.0f)
         appearance_chunk(c, t, i0, m, fh, fp);
     social_chunk(c, t, &pos, m, kc, f); /* f_PSO^i first, in f: less stack */
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++)
         f[s] = sh * fh[s] + sp * fp[s] + si * f[s];
 }
@@ -365,7 +375,7 @@ static inline void pso_init_s(const gentrack_pso_ctx *c, uint32_t t, uint32_t S)
  * known to the compiler. */
 GENTRACK_PARTICLE_KERNEL static void pso_init_k(const gentrack_pso_ctx *c, uint32_t t)
 {
-    if (c->p->per_target == GENTRACK_PARTICLE_CHUNK)
+    if (GENTRACK_CHUNK_COPY && c->p->per_target == GENTRACK_PARTICLE_CHUNK)
         pso_init_s(c, t, GENTRACK_PARTICLE_CHUNK);
     else
         pso_init_s(c, t, c->p->per_target);
@@ -389,6 +399,7 @@ static void move_component(float *restrict x, float *restrict vx, const float *r
 {
     const float chi = mc->chi, c1 = mc->c1, c2 = mc->c2;
     uint32_t s;
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++) {
         const float xs = x[s];
         float v = chi * (vx[s] + c1 * r1[s] * (bx[s] - xs) + c2 * r2[s] * (g - xs));
@@ -439,7 +450,7 @@ static inline void pso_move_s(const gentrack_pso_ctx *c, gentrack_lanes *rng, ui
 /* The body of gentrack_pso_move (cloned: see GENTRACK_PARTICLE_KERNEL). */
 GENTRACK_PARTICLE_KERNEL static void pso_move_k(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t t)
 {
-    if (c->p->per_target == GENTRACK_PARTICLE_CHUNK)
+    if (GENTRACK_CHUNK_COPY && c->p->per_target == GENTRACK_PARTICLE_CHUNK)
         pso_move_s(c, rng, t, GENTRACK_PARTICLE_CHUNK);
     else
         pso_move_s(c, rng, t, c->p->per_target);
@@ -450,6 +461,20 @@ void gentrack_pso_move(const gentrack_pso_ctx *c, gentrack_lanes *rng, uint32_t 
     pso_move_k(c, rng, t);
 }
 
+/* One component of m personal bests: bx[s] takes x[s] where f[s] beats
+ * bfit[s]. Every element is loaded and stored (a select, not a branch), with
+ * restrict so that the loop vectorises also when m is a constant. */
+static void keep_component(float *restrict bx, const float *restrict x, const float *restrict f,
+                           const float *restrict bfit, uint32_t m)
+{
+    uint32_t s;
+    GENTRACK_VECTOR_LOOP
+    for (s = 0; s < m; s++) {
+        const float xs = x[s], bs = bx[s];
+        bx[s] = f[s] > bfit[s] ? xs : bs;
+    }
+}
+
 /* Personal bests (swarm index w0) of m particles (position index i0)
  * given their fitness f[]. */
 static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint32_t w0, uint32_t m)
@@ -457,12 +482,9 @@ static void keep_better(gentrack_particles *p, const float *f, uint32_t i0, uint
     float *bfit = p->bfit + w0;
     uint32_t s;
     int k;
-    for (k = 0; k < 4; k++) {
-        const float *x = p->x[k] + i0;
-        float *bx = p->bx[k] + w0;
-        for (s = 0; s < m; s++)
-            bx[s] = f[s] > bfit[s] ? x[s] : bx[s];
-    }
+    for (k = 0; k < 4; k++)
+        keep_component(p->bx[k] + w0, p->x[k] + i0, f, bfit, m);
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++)
         bfit[s] = f[s] > bfit[s] ? f[s] : bfit[s];
 }
@@ -485,7 +507,7 @@ static inline void pso_evaluate_s(const gentrack_pso_ctx *c, uint32_t t, uint32_
 /* The body of gentrack_pso_evaluate (cloned: see GENTRACK_PARTICLE_KERNEL). */
 GENTRACK_PARTICLE_KERNEL static void pso_evaluate_k(const gentrack_pso_ctx *c, uint32_t t)
 {
-    if (c->p->per_target == GENTRACK_PARTICLE_CHUNK)
+    if (GENTRACK_CHUNK_COPY && c->p->per_target == GENTRACK_PARTICLE_CHUNK)
         pso_evaluate_s(c, t, GENTRACK_PARTICLE_CHUNK);
     else
         pso_evaluate_s(c, t, c->p->per_target);

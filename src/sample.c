@@ -38,6 +38,7 @@ static void sample_component(float *restrict x, const float *restrict rv, const 
 {
     const float vk = cb->v, au = cb->au, vm = cb->vm, ax = cb->ax, bk = cb->base, lo = cb->lo;
     uint32_t s;
+    GENTRACK_VECTOR_LOOP
     for (s = 0; s < m; s++) {
         const float vr = vk + au * rv[s];
         const float vc = vr > vm ? vm : vr;
@@ -95,7 +96,7 @@ GENTRACK_PARTICLE_KERNEL static void sample_particles_k(const gentrack_config *c
                                                         const gentrack_box *x, const float v_frame[4],
                                                         gentrack_particles *p, uint32_t t, float spread, float steps)
 {
-    if (p->per_target == GENTRACK_PARTICLE_CHUNK)
+    if (GENTRACK_CHUNK_COPY && p->per_target == GENTRACK_PARTICLE_CHUNK)
         sample_particles_s(cfg, rng, x, v_frame, p, t, spread, steps, GENTRACK_PARTICLE_CHUNK);
     else
         sample_particles_s(cfg, rng, x, v_frame, p, t, spread, steps, p->per_target);

@@ -71,8 +71,27 @@ typedef struct gentrack_tracks {
 #if defined(__x86_64__) && defined(__ELF__) && defined(__linux__) && defined(__GNUC__) && \
     !defined(GENTRACK_NO_CLONES) && !defined(GENTRACK_SANITIZED_)
 #define GENTRACK_PARTICLE_KERNEL __attribute__((target_clones("avx2", "default"), flatten))
+#define GENTRACK_CHUNK_COPY 1
 #else
 #define GENTRACK_PARTICLE_KERNEL
+#define GENTRACK_CHUNK_COPY 0
+#endif
+
+/*
+ * Where the kernels are cloned (GENTRACK_CHUNK_COPY), the default swarm of
+ * one chunk per track (particles = GENTRACK_PARTICLE_CHUNK) also gets its own
+ * copy of each kernel with the chunk length a constant: memcpy and memset of
+ * a known 64 bytes inline, no loop tails. GCC would then unroll the 16
+ * iterations of a particle loop completely before its vectoriser sees the
+ * loop, and a select such as bx = f > bfit ? x : bx becomes 16 unpredictable
+ * branches; GENTRACK_VECTOR_LOOP before such a loop keeps it a loop, which
+ * the vectoriser then runs two 8-lane steps at a time. Same floats either
+ * way.
+ */
+#if defined(__GNUC__) && !defined(__clang__)
+#define GENTRACK_VECTOR_LOOP _Pragma("GCC unroll 1")
+#else
+#define GENTRACK_VECTOR_LOOP
 #endif
 
 /*
