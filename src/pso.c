@@ -168,7 +168,7 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
     const gentrack_config *cfg = c->cfg;
     const uint32_t n = tr->n_nei[t];
     const uint16_t *nei = &tr->nei[t * GENTRACK_MAX_NEIGHBOURS];
-    const float mu = tr->box[t].u, mv = tr->box[t].v;
+    const float mu = tr->box[t].u, mv = tr->box[t].v, steps = c->steps;
     /* min(d, bound) / bound as min(d / bound, 1), with the reciprocal taken
      * once per track. |V_s^max| = 0 makes every velocity term 1: a zero
      * reciprocal and a floor of 1 give max(0, 1) = 1 without a division by 0 */
@@ -191,7 +191,7 @@ static void social_chunk(const gentrack_pso_ctx *c, uint32_t t, const chunk_pos 
     for (k = 0; k < n; k++) {
         const uint32_t j = nei[k];
         const float ju = tr->box[j].u, jv = tr->box[j].v;
-        const float ku = tr->vel[4 * j] * c->steps, kv = tr->vel[4 * j + 1] * c->steps;
+        const float ku = tr->vel[4 * j] * steps, kv = tr->vel[4 * j + 1] * steps;
         GENTRACK_VECTOR_LOOP
         for (s = 0; s < m; s++) {
             const float du = xu[s] - ju, dv = xv[s] - jv;
@@ -311,6 +311,46 @@ float gentrack_fitness(const gentrack_pso_ctx *c, uint32_t t, uint32_t s)
 }
 #endif
 
+/* The first of one chunk's GENTRACK_PARTICLE_CHUNK fitness values that
+ * compares highest, the same index as the scan in update_gbest, without its
+ * unpredictable branches: a NaN first value is the answer (nothing compares
+ * above it); later NaNs never are, so they count as -inf; the maximum of the
+ * rest does not depend on the order it is taken in (only +-0 may come out
+ * either way, and they compare equal), and the answer is the first index
+ * holding a value equal to it. */
+typedef char gentrack_chunk_is_16_[GENTRACK_PARTICLE_CHUNK == 16u ? 1 : -1];
+
+static uint32_t first_best_chunk(const float *f)
+{
+    float v[GENTRACK_PARTICLE_CHUNK];
+    uint32_t s, bits = 0, b = 0;
+    float m;
+    if (!(f[0] == f[0]))
+        return 0;
+    GENTRACK_VECTOR_LOOP
+    for (s = 0; s < GENTRACK_PARTICLE_CHUNK; s++)
+        v[s] = f[s] == f[s] ? f[s] : -INFINITY;
+    /* the maximum by halves (the chunk is 16) */
+    for (s = 0; s < 8u; s++)
+        v[s] = v[s + 8u] > v[s] ? v[s + 8u] : v[s];
+    for (s = 0; s < 4u; s++)
+        v[s] = v[s + 4u] > v[s] ? v[s + 4u] : v[s];
+    for (s = 0; s < 2u; s++)
+        v[s] = v[s + 2u] > v[s] ? v[s + 2u] : v[s];
+    m = v[1] > v[0] ? v[1] : v[0];
+    for (s = 0; s < GENTRACK_PARTICLE_CHUNK; s++)
+        bits |= (uint32_t)(f[s] == m) << s;
+#if defined(__GNUC__)
+    b = (uint32_t)__builtin_ctz(bits); /* bits != 0: m is f[0] or above it */
+#else
+    while (!(bits & 1u)) {
+        bits >>= 1;
+        b++;
+    }
+#endif
+    return b;
+}
+
 static void update_gbest(const gentrack_pso_ctx *c, uint32_t t, uint32_t S)
 {
     const gentrack_particles *p = c->p;
@@ -321,11 +361,14 @@ static void update_gbest(const gentrack_pso_ctx *c, uint32_t t, uint32_t S)
     /* the first particle with the highest fitness: one scan keeping the
      * strictly better (NaN never replaces the best; a NaN first particle
      * stays, as nothing compares above it) */
-    for (s = 1; s < S; s++)
-        if (f[s] > best) {
-            best = f[s];
-            b = s;
-        }
+    if (S == GENTRACK_PARTICLE_CHUNK)
+        b = first_best_chunk(f);
+    else
+        for (s = 1; s < S; s++)
+            if (f[s] > best) {
+                best = f[s];
+                b = s;
+            }
     b += base;
     c->tr->gbest[t].u = p->bx[0][b];
     c->tr->gbest[t].v = p->bx[1][b];
@@ -345,15 +388,13 @@ static uint32_t chunk_len(uint32_t S, uint32_t s)
 static void swarm_start(gentrack_particles *p, uint32_t t, uint32_t S)
 {
     const uint32_t i0 = t * S, w0 = gentrack_swarm_base(p, t);
-    uint32_t s;
     int k;
     for (k = 0; k < 4; k++) {
         const float *x = p->x[k] + i0;
         float *vx = p->vx[k] + w0;
         memcpy(p->bx[k] + w0, x, S * sizeof(float));
         memcpy(p->prev_x[k] + w0, x, S * sizeof(float));
-        for (s = 0; s < S; s++)
-            vx[s] = 0.0f;
+        memset(vx, 0, S * sizeof(float)); /* +0.0f */
     }
 }
 
