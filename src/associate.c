@@ -65,6 +65,40 @@ static int pair_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32
            gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], r);
 }
 
+/* pair_ok with what it reads of track t taken once: the same answer for
+ * every detection, with the cheap tests first (all of them are pure, so
+ * their order changes nothing but the work; the IoU comes last). */
+typedef struct track_gate {
+    gentrack_box p;   /* the prediction */
+    int32_t cls;
+    int any_class;    /* match_across_classes */
+    int overlap;      /* overlap_ok applies: min_match_iou > 0 and lost 0 */
+    float min_iou;
+} track_gate;
+
+static void gate_of(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, track_gate *g)
+{
+    g->p = tr->pred[t];
+    g->cls = tr->cls[t];
+    g->any_class = cfg->match_across_classes != 0;
+    g->overlap = cfg->min_match_iou > 0.0f && !(tr->lost[t] > 0.0f);
+    g->min_iou = cfg->min_match_iou;
+}
+
+static int pair_ok_gate(const gentrack_config *cfg, const track_gate *g, const gentrack_dets *d, uint32_t k, float r)
+{
+    const gentrack_box *det = &d->box[k];
+    const gentrack_box *p = &g->p;
+    if (!g->any_class && g->cls != d->cls[k])
+        return 0;
+    if (g->overlap &&
+        (2.0f * fabsf(det->u - p->u) >= det->w + p->w || 2.0f * fabsf(det->v - p->v) >= det->h + p->h))
+        return 0;
+    if (g->overlap && !(gentrack_box_iou_valid(p, det) >= g->min_iou))
+        return 0;
+    return gentrack_pair_within(cfg, p, det, r);
+}
+
 static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
                         const gentrack_dets *d, uint32_t k, float r)
 {
@@ -214,12 +248,14 @@ static void cluster_costs(const gentrack_config *cfg, const gentrack_tracks *tr,
         ctr->mask_tests += nr * nc;
         for (a = 0; a < nr; a++) {
             const uint32_t t = rows[a], first = n;
+            track_gate g;
             uint32_t e;
             if (!track_takes_part(tr, coast_frames, t))
                 continue;
+            gate_of(cfg, tr, t, &g);
             for (b = 0; b < nc; b++) {
                 const uint32_t k = cols[b];
-                if (!pair_ok(cfg, tr, t, d, k, sc->det_r[k]))
+                if (!pair_ok_gate(cfg, &g, d, k, sc->det_r[k]))
                     continue;
                 sc->pairs[n].row = (uint16_t)a;
                 sc->pairs[n].col = (uint16_t)b;
