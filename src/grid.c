@@ -99,11 +99,11 @@ static inline uint32_t next_set_within(const row_scan *r, uint32_t x, uint32_t h
  * only there take the general path, which ignores it). */
 static int same_row(const row_scan *a, const row_scan *b)
 {
-    uint32_t i;
+    uint32_t i, diff = 0;
+    /* no early exit: one pass the compiler vectorises, no branch per word */
     for (i = 0; i < a->nw; i++)
-        if (a->w[i] != b->w[i])
-            return 0;
-    return 1;
+        diff |= a->w[i] ^ b->w[i];
+    return diff == 0;
 }
 
 /* First clear cell >= x (x < cols); cols when the run reaches the edge. The
