@@ -361,7 +361,7 @@ static void update_gbest(const gentrack_pso_ctx *c, uint32_t t, uint32_t S)
     /* the first particle with the highest fitness: one scan keeping the
      * strictly better (NaN never replaces the best; a NaN first particle
      * stays, as nothing compares above it) */
-    if (S == GENTRACK_PARTICLE_CHUNK)
+    if (GENTRACK_CHUNK_COPY && S == GENTRACK_PARTICLE_CHUNK)
         b = first_best_chunk(f);
     else
         for (s = 1; s < S; s++)
