@@ -88,7 +88,7 @@ typedef struct gentrack_tracks {
  * the vectoriser then runs two 8-lane steps at a time. Same floats either
  * way.
  */
-#if defined(__GNUC__) && !defined(__clang__)
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 8
 #define GENTRACK_VECTOR_LOOP _Pragma("GCC unroll 1")
 #else
 #define GENTRACK_VECTOR_LOOP
