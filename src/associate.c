@@ -37,37 +37,17 @@ static int track_takes_part(const gentrack_tracks *tr, uint32_t coast_frames, ui
     return tr->lost[t] < (float)coast_frames && gentrack_box_valid(&tr->pred[t]);
 }
 
-/* A track matched in the previous frame (lost 0) must overlap detection k by
- * min_match_iou (beyond the paper): its prediction is one frame old, so a
- * detection it barely overlaps is someone else, however confident, and eq.5
- * alone would take it when the track's own detection is weak. A coasting
- * track's prediction drifts, so eq.12 alone decides for it. */
-static int overlap_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_box *det)
-{
-    const gentrack_box *p = &tr->pred[t];
-    if (!(cfg->min_match_iou > 0.0f) || tr->lost[t] > 0.0f)
-        return 1;
-    /* most pairs do not touch at all: IoU 0, refused without the division
-     * (both boxes are finite here: a prediction that takes part is valid,
-     * detections were validated on intake) */
-    if (2.0f * fabsf(det->u - p->u) >= det->w + p->w || 2.0f * fabsf(det->v - p->v) >= det->h + p->h)
-        return 0;
-    return gentrack_box_iou_valid(p, det) >= cfg->min_match_iou;
-}
-
-/* eq.12 for track t and detection k of a track that takes part, r the
- * detection's mask radius, and the overlap rule above; a track matches only
- * its own class unless match_across_classes is set. */
-static int pair_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_dets *d,
-                   uint32_t k, float r)
-{
-    return (cfg->match_across_classes || tr->cls[t] == d->cls[k]) && overlap_ok(cfg, tr, t, &d->box[k]) &&
-           gentrack_pair_within(cfg, &tr->pred[t], &d->box[k], r);
-}
-
-/* pair_ok with what it reads of track t taken once: the same answer for
- * every detection, with the cheap tests first (all of them are pure, so
- * their order changes nothing but the work; the IoU comes last). */
+/*
+ * eq.12 for a track that takes part and detection k, r the detection's mask
+ * radius, with two rules beyond the paper: a track matches only its own
+ * class unless match_across_classes is set, and a track matched in the
+ * previous frame (lost 0) must overlap the detection by min_match_iou (its
+ * prediction is one frame old, so a detection it barely overlaps is someone
+ * else, however confident, and eq.5 alone would take it when the track's own
+ * detection is weak; a coasting track's prediction drifts, so eq.12 alone
+ * decides for it). What the test reads of the track is taken once per track
+ * (track_gate); the cheap tests come first, the IoU last.
+ */
 typedef struct track_gate {
     gentrack_box p;   /* the prediction */
     int32_t cls;
@@ -91,12 +71,24 @@ static int pair_ok_gate(const gentrack_config *cfg, const track_gate *g, const g
     const gentrack_box *p = &g->p;
     if (!g->any_class && g->cls != d->cls[k])
         return 0;
+    /* most pairs do not touch at all: IoU 0, refused without the division
+     * (both boxes are finite here: a prediction that takes part is valid,
+     * detections were validated on intake) */
     if (g->overlap &&
         (2.0f * fabsf(det->u - p->u) >= det->w + p->w || 2.0f * fabsf(det->v - p->v) >= det->h + p->h))
         return 0;
     if (g->overlap && !(gentrack_box_iou_valid(p, det) >= g->min_iou))
         return 0;
     return gentrack_pair_within(cfg, p, det, r);
+}
+
+/* The test above for one pair, the track's gate taken here. */
+static int pair_ok(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t t, const gentrack_dets *d,
+                   uint32_t k, float r)
+{
+    track_gate g;
+    gate_of(cfg, tr, t, &g);
+    return pair_ok_gate(cfg, &g, d, k, r);
 }
 
 static int pair_allowed(const gentrack_config *cfg, const gentrack_tracks *tr, uint32_t coast_frames, uint32_t t,
@@ -165,10 +157,12 @@ static void solve_component(const gentrack_config *cfg, gentrack_tracks *tr, con
         const int part = track_takes_part(tr, coast_frames, t);
         float *row = &sc->cost[(size_t)i * nc];
         uint32_t m = 0, e;
+        track_gate g;
+        gate_of(cfg, tr, t, &g);
         for (j = 0; j < nc; j++) {
             const uint32_t k = sc->cols[j];
             row[j] = INFINITY;
-            if (part && pair_ok(cfg, tr, t, d, k, sc->det_r[k])) {
+            if (part && pair_ok_gate(cfg, &g, d, k, sc->det_r[k])) {
                 sc->row_pos[m] = j;
                 sc->row_det[m++] = k;
             }
@@ -214,10 +208,12 @@ void gentrack_associate_global(const gentrack_config *cfg, gentrack_tracks *tr,
     /* eq.12 mask: one cheap centre-distance test per pair */
     mask_radii(cfg, d, sc->det_r);
     for (i = 0; i < T; i++) {
+        track_gate g;
         if (!track_takes_part(tr, coast_frames, i))
             continue;
+        gate_of(cfg, tr, i, &g);
         for (j = 0; j < D; j++)
-            if (pair_ok(cfg, tr, i, d, j, sc->det_r[j]))
+            if (pair_ok_gate(cfg, &g, d, j, sc->det_r[j]))
                 uf_union(sc->uf, i, T + j);
     }
     ctr->mask_tests += T * D;
