@@ -159,7 +159,8 @@ static const float rule_bounds[] = {
 };
 
 /* every field a rule names has an index below NO_FIELD, every code fits RULE_CODE */
-typedef char rule_fields_fit[offsetof(gentrack_config, reid_radius) / 4u < NO_FIELD ? 1 : -1];
+typedef char rule_fields_fit[sizeof(gentrack_config) / 4u <= NO_FIELD ? 1 : -1];
+typedef char rule_bounds_fit[sizeof rule_bounds / sizeof rule_bounds[0] <= BOUND + 1u ? 1 : -1];
 typedef char rule_codes_fit[GENTRACK_STATUS_COUNT_ <= RULE_CODE + 1 ? 1 : -1];
 
 #define F(f) (uint8_t)(offsetof(gentrack_config, f) / 4u)

@@ -80,7 +80,7 @@ gentrack_internal = static_library('gentrack_internal', gentrack_sources,
 # Same floats either way (-ffp-contract=off holds through LTO). Fat objects
 # keep the static archive linkable without LTO, or by another compiler.
 # Bare metal leaves it off: on a Cortex-M7 it saves 1.3 KB of code but puts
-# gentrack_step's stack at 1,004 bytes (860 without), past what the
+# gentrack_step's stack at 1,020 bytes (860 without), past what the
 # -fstack-usage call graph of the compiled objects says (docs/memory.md).
 lib_lto = get_option('lto').disable_auto_if(host_machine.system() == 'none').allowed()
 lib_overrides = ['unity=on', 'unity_size=100']

@@ -276,12 +276,13 @@ static void fitness_chunk(const gentrack_pso_ctx *c, uint32_t t, uint32_t s0, ui
     if (norm_ok(kc->d_om)) {
         motion_to_box(&pos, m, &c->tr->pred[t], kc->d_om, fh);
         /* a fresh swarm sits on its prior positions: f_m(0) = 1 exactly */
-        if (at_prior)
+        if (at_prior) {
             GENTRACK_VECTOR_LOOP
             for (s = 0; s < m; s++)
                 fp[s] = 1.0f;
-        else
+        } else {
             motion_to_each(&pos, &prev, m, kc->d_om, fp);
+        }
     } else {
         GENTRACK_VECTOR_LOOP
         for (s = 0; s < m; s++)

@@ -80,7 +80,7 @@ enum layout_count {
     N_T, N_4T, N_3T, N_T1, N_TH, N_TA, N_TNEI, N_TK, N_GROUPS,      /* per track */
     N_D, N_DA, N_DCL, N_TD, N_MAXTD,                                 /* per detection */
     N_S, N_TS, N_SW, N_TSA, N_MAXTSD, N_CHUNK, N_SWARM_FLAG,         /* particles */
-    N_K, N_KA, N_KAKA, N_WS, N_GROUP_EVENTS,                         /* association */
+    N_K, N_KA, N_KAKA, N_WS, N_GROUP_EVENTS, N_EVENTS,               /* association, events */
     N_COUNTS
 };
 
@@ -168,8 +168,8 @@ static const layout_item items_before_grid[] = {
 
 /* ... and after it: events one frame can produce (event_capacity). */
 static const layout_item items_after_grid[] = {
-    ALL(remove, E_U8, N_T), ALL(out_tracks, E_TRACK, N_T), ALL(event_cap, E_CONST_U32, N_4T),
-    ALL(out_events, E_EVENT, N_4T),
+    ALL(remove, E_U8, N_T), ALL(out_tracks, E_TRACK, N_T), ALL(event_cap, E_CONST_U32, N_EVENTS),
+    ALL(out_events, E_EVENT, N_EVENTS),
 };
 
 /* The config's sizes every count is made of, computed once per walk. */
@@ -198,7 +198,8 @@ static size_t count_of(const layout_dims *d, uint32_t count)
     const size_t T = d->T, D = d->D, TS = d->T * d->S;
     switch (count) {
     case N_T: return T;
-    case N_4T: return d->events; /* 4 T */
+    case N_4T: return 4u * T;
+    case N_EVENTS: return d->events;
     case N_3T: return 3u * T;
     case N_T1: return T + 1u;
     case N_TH: return T * d->H;
@@ -296,7 +297,8 @@ static void layout_items(layout_ctx *c, const layout_dims *d, const layout_item 
             layout_size(c, off, count);
         } else {
             void *p = holds[it[i].count_cond >> 6] ? gentrack_layout_take(c->l, count, elem_size[elem]) : NULL;
-            store_pointer(c, off, elem, p);
+            if (c->dst || c->chk) /* SIZE mode only counts */
+                store_pointer(c, off, elem, p);
         }
     }
 }
@@ -449,16 +451,16 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
         return GENTRACK_ERR_NULL;
     if (trk->magic != GENTRACK_MAGIC || trk->arena != (const void *)trk)
         return GENTRACK_ERR_CORRUPT;
-    /* the stored config must be one the layout can be derived from; then
-     * one walk checks, member by member, every pointer and constant the
-     * layout puts in the header, and that it ends at the arena's size. The
-     * walk never reads past arena_size, whatever the header says: each
-     * sub-object is taken only when it ends within that limit (arena.c), so
-     * no separate size walk is needed first. CHECK mode only reads the
-     * arena (the cast drops const for the walk's pointer arithmetic,
-     * nothing is written) */
-    if (gentrack_config_validate(&trk->cfg) != GENTRACK_OK)
+    /* the size must follow from the stored config before any offset derived
+     * from it is trusted: the walk below reads guard bytes at offsets the
+     * config gives, within arena_size, and both are header fields that a
+     * stray write may have changed; only when they agree is arena_size the
+     * arena the tracker was given */
+    if (gentrack_mem_size(&trk->cfg) != trk->arena_size)
         return GENTRACK_ERR_CORRUPT;
+    /* every pointer and constant must be what the layout puts there, member
+     * by member; CHECK mode only reads the arena (the cast drops const for
+     * the walk's pointer arithmetic, nothing is written) */
     gentrack_layout_begin(&l, GENTRACK_LAYOUT_CHECK, (void *)(uintptr_t)trk, trk->arena_size);
     tracker_layout(&l, &trk->cfg, NULL, trk);
     if (l.overflow || l.corrupt || l.used != trk->arena_size || l.objects != trk->sub_objects)

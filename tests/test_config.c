@@ -374,6 +374,66 @@ static void test_every_float_range(void **state)
     }
 }
 
+/* The edges the table above cannot state: -0.0 (0 for the closed and
+ * size_gate's bounds, refused where 0 is), the sum of the PSO coefficients,
+ * size_gate's band, report_coast_s against max_coast_s, and which of two
+ * problems is reported (the first in the header's order, docs/errors.md).
+ * nextafterf(0, +inf) is the smallest denormal: a build that flushes
+ * denormals to zero would see it as 0. */
+static void test_range_corners(void **state)
+{
+    gentrack_config c;
+    (void)state;
+    EXPECT(max_coast_s, -0.0f, GENTRACK_ERR_CFG_MAX_COAST);
+    EXPECT(weak_max_age_s, -0.0f, GENTRACK_ERR_CFG_MAX_AGE);
+    EXPECT(cost_ceiling, -0.0f, GENTRACK_ERR_CFG_COST_CEILING);
+    EXPECT(reid_radius, -0.0f, GENTRACK_ERR_CFG_APPEARANCE);
+    EXPECT_VALID(box_noise, -0.0f);
+    EXPECT_VALID(min_match_iou, -0.0f);
+    EXPECT_VALID(size_gate, -0.0f);
+    EXPECT(size_gate, nextafterf(0.0f, 1.0f), GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(size_gate, nextafterf(1.0f, 0.0f), GENTRACK_ERR_CFG_MASK_RADIUS);
+    EXPECT(size_gate, -1.0f, GENTRACK_ERR_CFG_MASK_RADIUS);
+
+    c = base();
+    c.pso_cognitive = 2.0f;
+    c.pso_social = 2.0f; /* the sum must be above 4 */
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_PSO_COEFFS);
+    c.pso_social = nextafterf(2.0f, 3.0f); /* the float sum still rounds to 4 */
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_PSO_COEFFS);
+    c.pso_cognitive = nextafterf(2.0f, 3.0f); /* the float after 4 */
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+
+    c = base();
+    c.max_coast_s = 2.0f;
+    c.report_coast_s = 2.0f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    c.report_coast_s = nextafterf(2.0f, 3.0f);
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_LIFECYCLE);
+
+    /* two problems: the earlier one's code */
+    c = base();
+    c.max_targets = 0;
+    c.frame_rate = NAN;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_MAX_TARGETS);
+    c = base();
+    c.frame_rate = NAN;
+    c.box_noise = -1.0f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_FRAME_RATE);
+    c = base();
+    c.cost_ceiling = 0.0f;
+    c.reid_radius = 0.0f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_COST_CEILING);
+    c = base();
+    c.velocity_model = 9;
+    c.coast_spread = -1.0f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_MOTION_MODEL);
+    c = base();
+    c.reid_radius = 0.0f;
+    c.id_stride = 0;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_APPEARANCE);
+}
+
 /* The weight groups that must sum to one: each member non-negative and
  * finite, the sum within 1e-4 of one. */
 static void test_every_sum_group(void **state)
@@ -461,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_time_and_motion),
         cmocka_unit_test(test_entrances),        cmocka_unit_test(test_sum_tolerance),
         cmocka_unit_test(test_every_float_range), cmocka_unit_test(test_every_sum_group),
+        cmocka_unit_test(test_range_corners),
         cmocka_unit_test(test_strerror),         cmocka_unit_test(test_version),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
