@@ -210,7 +210,8 @@ fi
 
 step "Cortex-M7 library (arm-none-eabi)"
 if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
-    # what firmware ships (README): -Os, no asserts, no guard bytes
+    # the whole library as firmware builds it (README's cross command without
+    # the firmware profile's switches): -Os, no asserts, no guard bytes
     setup "$root/arm" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
         -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true
     ninja -C "$root/arm"
@@ -327,7 +328,8 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
             echo "over a Cortex-M7 budget: reported only for now (GENTRACK_ENFORCE_BUDGETS=1 fails on it)"
         fi
 
-        # The firmware profile (docs/porting.md, "Leaving features out"): a
+        # The firmware profile, README's cross command (docs/porting.md,
+        # "Leaving features out"): a
         # robot's firmware keeps camera motion, groups, classes, time, track
         # history and save/restore, and leaves out the appearance descriptors,
         # the global association mode (the paper's ablation baseline) and the
@@ -342,6 +344,9 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
         setup "$root/arm-fw" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
             -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true $fw
         ninja -C "$root/arm-fw"
+        if ! sh tests/check_symbols.sh --no-double arm-none-eabi-nm "$root/arm-fw/src/libgentrack.a"; then
+            failed=$((failed + 1)); summary; exit 1
+        fi
         # shellcheck disable=SC2086
         setup "$root/fw" -Dbuildtype=release -Dtests=enabled -Dtools=disabled -Dexamples=enabled $all_out
         ninja -C "$root/fw"
