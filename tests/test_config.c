@@ -52,6 +52,15 @@ static void test_defaults_sum_to_one(void **state)
         assert_int_equal(gentrack_mem_size(&c_), 0);                                 \
     } while (0)
 
+/* Two fields broken at once: the code of the one checked first. */
+#define EXPECT2(field1, value1, field2, value2, code)                                \
+    do {                                                                             \
+        gentrack_config c_ = base();                                                 \
+        c_.field1 = value1;                                                          \
+        c_.field2 = value2;                                                          \
+        assert_int_equal(gentrack_config_validate(&c_), code);                       \
+    } while (0)
+
 #define EXPECT_VALID(field, value)                                                   \
     do {                                                                             \
         gentrack_config c_ = base();                                                 \
@@ -412,26 +421,11 @@ static void test_range_corners(void **state)
     assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_LIFECYCLE);
 
     /* two problems: the earlier one's code */
-    c = base();
-    c.max_targets = 0;
-    c.frame_rate = NAN;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_MAX_TARGETS);
-    c = base();
-    c.frame_rate = NAN;
-    c.box_noise = -1.0f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_FRAME_RATE);
-    c = base();
-    c.cost_ceiling = 0.0f;
-    c.reid_radius = 0.0f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_COST_CEILING);
-    c = base();
-    c.velocity_model = 9;
-    c.coast_spread = -1.0f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_MOTION_MODEL);
-    c = base();
-    c.reid_radius = 0.0f;
-    c.id_stride = 0;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_APPEARANCE);
+    EXPECT2(max_targets, 0, frame_rate, NAN, GENTRACK_ERR_CFG_MAX_TARGETS);
+    EXPECT2(frame_rate, NAN, box_noise, -1.0f, GENTRACK_ERR_CFG_FRAME_RATE);
+    EXPECT2(cost_ceiling, 0.0f, reid_radius, 0.0f, GENTRACK_ERR_CFG_COST_CEILING);
+    EXPECT2(velocity_model, 9, coast_spread, -1.0f, GENTRACK_ERR_CFG_MOTION_MODEL);
+    EXPECT2(reid_radius, 0.0f, id_stride, 0, GENTRACK_ERR_CFG_APPEARANCE);
 }
 
 /* The weight groups that must sum to one: each member non-negative and
