@@ -238,8 +238,8 @@ typedef char elem_sizes_fit[sizeof elem_size / sizeof elem_size[0] == E_BYTES + 
                                 ? 1
                                 : -1];
 
-/* Stores a taken pointer as a pointer of its member's own type, through
- * one union (one stack slot: a sanitizer's redzones are set up once). */
+/* Stores a taken pointer as a pointer of its member's own type (the union
+ * holds one of each), so the bytes written are that type's representation. */
 #define STORE_AS(e, field)                                                                                   \
     case e:                                                                                                  \
         q.field = p;                                                                                         \
