@@ -43,6 +43,9 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->coast_model = GENTRACK_COAST_VELOCITY;
     cfg->filter_gain_x = 0.5f;
     cfg->filter_gain_v = 0.1f;
+    /* a build without the estimate refuses it on */
+    cfg->camera_estimate = GENTRACK_HAS_CAMERA_ESTIMATE ? GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE : GENTRACK_CAMERA_ESTIMATE_OFF;
+    cfg->camera_search = 1.0f;
 
     cfg->box_noise = 0.05f;
     cfg->velocity_noise = 0.02f;
@@ -176,6 +179,8 @@ static const cfg_rule rules[] = {
     ENUM(MOTION_MODEL, coast_model, GENTRACK_COAST_PAPER),
     RANGE(MOTION_MODEL, filter_gain_x, B_0 | OPEN_LO, B_1),
     RANGE(MOTION_MODEL, filter_gain_v, B_0, B_1),
+    ENUM(CAMERA_ESTIMATE, camera_estimate, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE),
+    RANGE(CAMERA_ESTIMATE, camera_search, B_0 | OPEN_LO, B_10),
     /* eq.1 */
     RANGE(SAMPLING, box_noise, B_0, B_10),
     RANGE(SAMPLING, velocity_noise, B_0, B_10),
@@ -256,7 +261,8 @@ static gentrack_status features_present(const gentrack_config *cfg)
 {
     if ((!GENTRACK_HAS_APPEARANCE && cfg->descriptor_len > 0) ||
         (!GENTRACK_HAS_GROUPS && cfg->group_min_tracks > 0) ||
-        (!GENTRACK_HAS_GLOBAL_ASSOC && cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL))
+        (!GENTRACK_HAS_GLOBAL_ASSOC && cfg->assoc_mode == GENTRACK_ASSOC_GLOBAL) ||
+        (!GENTRACK_HAS_CAMERA_ESTIMATE && cfg->camera_estimate != GENTRACK_CAMERA_ESTIMATE_OFF))
         return GENTRACK_ERR_UNSUPPORTED;
     return GENTRACK_OK;
 }

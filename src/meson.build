@@ -7,6 +7,7 @@ gentrack_sources = files(
   'config.c',
   'cost.c',
   'detections.c',
+  'egomotion.c',
   'geometry.c',
   'grid.c',
   'groups.c',

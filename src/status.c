@@ -21,7 +21,8 @@ uint32_t gentrack_features(void)
     return (GENTRACK_HAS_APPEARANCE ? GENTRACK_FEATURE_APPEARANCE : 0u) |
            (GENTRACK_HAS_GROUPS ? GENTRACK_FEATURE_GROUPS : 0u) | (GENTRACK_HAS_CAMERA ? GENTRACK_FEATURE_CAMERA : 0u) |
            (GENTRACK_HAS_GLOBAL_ASSOC ? GENTRACK_FEATURE_GLOBAL_ASSOC : 0u) |
-           (GENTRACK_HAS_STATUS_STRINGS ? GENTRACK_FEATURE_STATUS_STRINGS : 0u);
+           (GENTRACK_HAS_STATUS_STRINGS ? GENTRACK_FEATURE_STATUS_STRINGS : 0u) |
+           (GENTRACK_HAS_CAMERA_ESTIMATE ? GENTRACK_FEATURE_CAMERA_ESTIMATE : 0u);
 }
 
 #ifdef GENTRACK_NO_STATUS_STRINGS
@@ -107,6 +108,8 @@ const char *gentrack_strerror(gentrack_status status)
                "association or the ids, which a live tracker cannot";
     case GENTRACK_ERR_UNSUPPORTED:
         return "the library was built without the feature this needs (see gentrack_features())";
+    case GENTRACK_ERR_CFG_CAMERA_ESTIMATE:
+        return "config: camera_estimate must be a gentrack_camera_estimate_mode and camera_search in (0, 10]";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";

@@ -7,6 +7,9 @@
  *   GENTRACK_NO_GROUPS       groups of tracks (group_min_tracks must be 0)
  *   GENTRACK_NO_CAMERA       camera motion in gentrack_frame
  *   GENTRACK_NO_GLOBAL_ASSOC GENTRACK_ASSOC_GLOBAL
+ *   GENTRACK_NO_CAMERA_ESTIMATE camera motion estimated from the boxes
+ *                            (camera_estimate must be off); a build without
+ *                            camera motion has no estimate either
  *
  * A call or configuration that needs a feature left out gets
  * GENTRACK_ERR_UNSUPPORTED; gentrack_features() says what a build has. The
@@ -40,6 +43,12 @@
 #define GENTRACK_HAS_GLOBAL_ASSOC 0
 #else
 #define GENTRACK_HAS_GLOBAL_ASSOC 1
+#endif
+
+#if defined(GENTRACK_NO_CAMERA_ESTIMATE) || defined(GENTRACK_NO_CAMERA)
+#define GENTRACK_HAS_CAMERA_ESTIMATE 0
+#else
+#define GENTRACK_HAS_CAMERA_ESTIMATE 1
 #endif
 
 #ifdef GENTRACK_NO_STATUS_STRINGS

@@ -10,6 +10,7 @@
 #include "camera.h"
 #include "cost.h"
 #include "detections.h"
+#include "egomotion.h"
 #include "switches.h"
 #include "pso.h"
 #include "sample.h"
@@ -23,6 +24,7 @@ typedef char bound_box[sizeof(gentrack_box) == 16 && sizeof(gentrack_pair) == 8 
                             : -1];
 typedef char bound_neighbours[GENTRACK_MAX_NEIGHBOURS == 8u ? 1 : -1];
 typedef char bound_chunk[GENTRACK_PARTICLE_CHUNK == 16u ? 1 : -1];
+typedef char bound_ego_bins[GENTRACK_EGO_BINS * GENTRACK_EGO_BINS <= 8u * GENTRACK_PARTICLE_CHUNK ? 1 : -1];
 typedef char bound_det_clusters[GENTRACK_MAX_DET_CLUSTERS == 8u ? 1 : -1];
 typedef char bound_groups[GENTRACK_CLUSTER_GROUPS(1u) == 256u && GENTRACK_CLUSTER_GROUPS(200u) == 400u ? 1 : -1];
 
@@ -566,6 +568,26 @@ static void save_particle_descriptors(gentrack_tracker *trk)
     memcpy(trk->particles.prev_desc, trk->particles.desc, n * sizeof(float));
 }
 
+/* The camera motion of this step, applied to every track: the caller's, or,
+ * when it gives none and camera_estimate is on, the estimate from the
+ * tracks and this frame's detections (egomotion.h; the particles' chunk
+ * scratch holds its vote, which no other stage uses yet). */
+static void move_with_camera(gentrack_tracker *trk, const gentrack_camera_motion *given, gentrack_counters *ctr,
+                             gentrack_camera_report *rep)
+{
+    if (!GENTRACK_HAS_CAMERA)
+        return;
+    if (given->kind != GENTRACK_CAMERA_NONE) {
+        rep->motion = *given;
+        rep->source = GENTRACK_CAMERA_FROM_CALLER;
+    } else if (GENTRACK_HAS_CAMERA_ESTIMATE && trk->cfg.camera_estimate != GENTRACK_CAMERA_ESTIMATE_OFF) {
+        gentrack_egomotion_estimate(&trk->cfg, &trk->tracks, &trk->dets, trk->steps, trk->particles.chunk, rep);
+    } else {
+        return;
+    }
+    ctr->camera_skipped = gentrack_camera_apply(&rep->motion, &trk->tracks, trk->cfg.history_len);
+}
+
 /* Constant-velocity prediction of every live track for this frame. */
 static void predict(gentrack_tracker *trk)
 {
@@ -867,15 +889,14 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     ctr.detections_in = n_dets;
     gentrack_stopwatch_start(&sw, trk->clock, trk->clock_user, out->stage_ticks);
     trk->steps = step_frames(trk, f, &ctr);
-    if (GENTRACK_HAS_CAMERA)
-        ctr.camera_skipped = gentrack_camera_apply(&f->camera, &trk->tracks, cfg->history_len);
-
     gentrack_dets_ingest(&trk->dets, dets, n_dets, trk->det_heap, &ctr.detections_rejected,
                          &ctr.detections_dropped);
     det_app = detection_descriptors(trk, descriptors, &ctr, &failed);
     /* eq.3's f_s needs the callback for the particles */
     pso_app = GENTRACK_HAS_APPEARANCE && trk->describe != NULL && cfg->descriptor_len > 0 && cfg->fitness_appearance_weight > 0.0f && !failed;
     gentrack_lap(&sw, GENTRACK_STAGE_INGEST);
+    move_with_camera(trk, &f->camera, &ctr, &out->camera);
+    gentrack_lap(&sw, GENTRACK_STAGE_CAMERA);
 
     predict(trk);
     gentrack_find_neighbours(cfg, &trk->tracks);

@@ -23,6 +23,7 @@ unit_tests = {
   'association' : files('test_association.c', 'scene.c'),
   'appearance' : files('test_appearance.c'),
   'camera' : files('test_camera.c'),
+  'egomotion' : files('test_egomotion.c'),
   'groups' : files('test_groups.c'),
   'snapshot' : files('test_snapshot.c', 'scene.c'),
 }
@@ -33,11 +34,15 @@ test_c_args = gentrack_c_args + ['-DGENTRACK_EXPECTED_VERSION="@0@"'.format(meso
 # features suite checks gentrack_features() and GENTRACK_ERR_UNSUPPORTED
 # against it. The other suites exercise every feature, so a build that
 # leaves some out runs the features suite alone.
-feature_bits = {'appearance' : 1, 'groups' : 2, 'camera' : 4, 'global_assoc' : 8}
+feature_bits = {'appearance' : 1, 'groups' : 2, 'camera' : 4, 'global_assoc' : 8, 'camera_estimate' : 32}
 left_out = get_option('status_strings') ? 0 : 16
 foreach f : get_option('leave_out')
   left_out += feature_bits[f]
 endforeach
+# a build without camera motion has no estimate of it either
+if 'camera' in get_option('leave_out') and 'camera_estimate' not in get_option('leave_out')
+  left_out += 32
+endif
 exe = executable('test_features', 'test_features.c',
   dependencies : [gentrack_dep, cmocka_dep],
   c_args : test_c_args + ['-DGENTRACK_EXPECT_LEFT_OUT=@0@u'.format(left_out)])

@@ -134,18 +134,23 @@ static float pan(int f)
     return 60.0f * sinf(0.2f * (float)f) + 20.0f * sinf(0.55f * (float)f);
 }
 
+/* How run_pan's tracker learns the camera's motion. */
+enum pan_mode { PAN_GIVEN, PAN_ESTIMATED, PAN_NONE };
+
 /* Six people walking slowly across a 640x480 view in two rows, seen by the
- * panning camera; returns identity switches (a person's matched track id
- * changing) and how many person-frames were matched. */
-static uint32_t run_pan(int compensate, uint32_t *matched)
+ * panning camera, its motion given, estimated from the boxes
+ * (camera_estimate) or neither; returns identity switches (a person's
+ * matched track id changing) and how many person-frames were matched. */
+static uint32_t run_pan(enum pan_mode mode, uint32_t *matched)
 {
-    const gentrack_config cfg = cam_config();
+    gentrack_config cfg = cam_config();
     const size_t need = gentrack_mem_size(&cfg);
     uint8_t *mem = t_alloc(need, 1);
     gentrack_tracker *trk;
     uint32_t ids[WALKERS] = {0}, switches = 0;
     int f, w;
     *matched = 0;
+    cfg.camera_estimate = mode == PAN_ESTIMATED ? GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE : GENTRACK_CAMERA_ESTIMATE_OFF;
     assert_int_equal(gentrack_init(&trk, &cfg, mem, need), GENTRACK_OK);
     for (f = 1; f <= FRAMES; f++) {
         gentrack_detection d[WALKERS];
@@ -161,7 +166,7 @@ static uint32_t run_pan(int compensate, uint32_t *matched)
         fr.dets = d;
         fr.n_dets = WALKERS;
         fr.frame = (uint32_t)f;
-        if (compensate && f > 1)
+        if (mode == PAN_GIVEN && f > 1)
             fr.camera = affine(1, 0, -(pan(f) - pan(f - 1)), 0, 1, 0);
         assert_int_equal(gentrack_step_frame(trk, &fr, &r), GENTRACK_OK);
         assert_int_equal(r.counters.camera_skipped, 0);
@@ -182,14 +187,20 @@ static uint32_t run_pan(int compensate, uint32_t *matched)
 
 static void test_panning_camera(void **state)
 {
-    uint32_t m_on, m_off, s_on, s_off;
+    uint32_t m_on, m_est, m_off, s_on, s_est, s_off;
     (void)state;
-    s_on = run_pan(1, &m_on);
-    s_off = run_pan(0, &m_off);
-    print_message("panning camera: with the motion %u switches, %u matched; without %u switches, %u matched\n",
-                  (unsigned)s_on, (unsigned)m_on, (unsigned)s_off, (unsigned)m_off);
+    s_on = run_pan(PAN_GIVEN, &m_on);
+    s_est = run_pan(PAN_ESTIMATED, &m_est);
+    s_off = run_pan(PAN_NONE, &m_off);
+    print_message("panning camera: with the motion %u switches, %u matched; estimated %u, %u; without %u, %u\n",
+                  (unsigned)s_on, (unsigned)m_on, (unsigned)s_est, (unsigned)m_est, (unsigned)s_off, (unsigned)m_off);
     assert_int_equal(s_on, 0);
     assert_true(m_on >= (FRAMES - 4) * WALKERS);
+    /* the estimate from the boxes keeps every person matched and removes
+     * most of the switches (two identical boxes crossing are decided by a
+     * pixel, and it is a pixel or so off) */
+    assert_true(m_est >= (FRAMES - 4) * WALKERS);
+    assert_true(s_est * 4u <= s_off);
     assert_true(s_off > 0 || m_off + WALKERS * 10u < m_on);
 }
 

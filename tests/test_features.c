@@ -72,7 +72,8 @@ static void walk(rig *r, uint32_t frames)
 static void test_reported_features(void **state)
 {
     const uint32_t all = GENTRACK_FEATURE_APPEARANCE | GENTRACK_FEATURE_GROUPS | GENTRACK_FEATURE_CAMERA |
-                         GENTRACK_FEATURE_GLOBAL_ASSOC | GENTRACK_FEATURE_STATUS_STRINGS;
+                         GENTRACK_FEATURE_GLOBAL_ASSOC | GENTRACK_FEATURE_STATUS_STRINGS |
+                         GENTRACK_FEATURE_CAMERA_ESTIMATE;
     (void)state;
     assert_int_equal(gentrack_features(), all & ~(uint32_t)GENTRACK_EXPECT_LEFT_OUT);
     assert_non_null(gentrack_strerror(GENTRACK_ERR_UNSUPPORTED));
@@ -171,6 +172,26 @@ static void test_camera(void **state)
     rig_close(&plain);
 }
 
+/* The camera estimate from the boxes: on by default where the build has it
+ * (off where it does not, so the default config validates in every build);
+ * asked for in a build without it, the config is refused. A build without
+ * camera motion has no estimate either. */
+static void test_camera_estimate(void **state)
+{
+    gentrack_config c = small_config();
+    (void)state;
+    assert_int_equal(c.camera_estimate, has(GENTRACK_FEATURE_CAMERA_ESTIMATE) ? GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE
+                                                                               : GENTRACK_CAMERA_ESTIMATE_OFF);
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    if (!has(GENTRACK_FEATURE_CAMERA))
+        assert_false(has(GENTRACK_FEATURE_CAMERA_ESTIMATE));
+    c.camera_estimate = GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE;
+    assert_int_equal(gentrack_config_validate(&c),
+                     has(GENTRACK_FEATURE_CAMERA_ESTIMATE) ? GENTRACK_OK : GENTRACK_ERR_UNSUPPORTED);
+    c.camera_estimate = GENTRACK_CAMERA_ESTIMATE_OFF;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+}
+
 /* The result's cluster summaries follow the update in every build (with
  * groups left out they once came from before it: a frame stale, counting
  * tracks removed in the step). Two walkers far apart and a third whose
@@ -230,6 +251,7 @@ int main(void)
         cmocka_unit_test_teardown(test_groups, teardown),
         cmocka_unit_test_teardown(test_global_assoc, teardown),
         cmocka_unit_test_teardown(test_camera, teardown),
+        cmocka_unit_test_teardown(test_camera_estimate, teardown),
         cmocka_unit_test_teardown(test_cluster_summaries, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

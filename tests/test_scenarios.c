@@ -415,6 +415,35 @@ static void validate(tbox *tb, const gentrack_detection *dets, uint32_t n, uint3
 }
 
 /* One checked step. */
+/* The previous result's tracks as the step saw them after its camera
+ * motion (the estimate from the boxes, on by default, or none): each box
+ * mapped as the library maps it (centre by the affine, sides by the lengths
+ * it gives the image axes, velocity by its linear part), so the checks
+ * below predict from where the step started. */
+static void map_previous(tbox *tb, const gentrack_camera_report *cam)
+{
+    const float *m = cam->motion.m;
+    uint32_t t;
+    if (cam->motion.kind == GENTRACK_CAMERA_NONE)
+        return;
+    assert_int_equal(cam->motion.kind, GENTRACK_CAMERA_AFFINE);
+    for (t = 0; t < tb->n_prev; t++) {
+        gentrack_track *o = &tb->prev[t];
+        const float u = o->x + 0.5f * o->w, v = o->y + 0.5f * o->h;
+        const float sx = sqrtf(m[0] * m[0] + m[3] * m[3]), sy = sqrtf(m[1] * m[1] + m[4] * m[4]);
+        const float nu = m[0] * u + m[1] * v + m[2], nv = m[3] * u + m[4] * v + m[5];
+        const float vx = m[0] * o->vx + m[1] * o->vy, vy = m[3] * o->vx + m[4] * o->vy;
+        o->w *= sx;
+        o->h *= sy;
+        o->x = nu - 0.5f * o->w;
+        o->y = nv - 0.5f * o->h;
+        o->vx = vx;
+        o->vy = vy;
+        o->vw *= sx;
+        o->vh *= sy;
+    }
+}
+
 static void tb_step(tbox *tb, const gentrack_detection *dets, uint32_t n, uint32_t frame, gentrack_result *res)
 {
     gentrack_status st;
@@ -423,6 +452,7 @@ static void tb_step(tbox *tb, const gentrack_detection *dets, uint32_t n, uint32
     if (st != GENTRACK_OK)
         fail_msg("frame %u: gentrack_step returned %d (%s)", (unsigned)frame, (int)st, gentrack_strerror(st));
     assert_int_equal(gentrack_check(tb->trk), GENTRACK_OK);
+    map_previous(tb, &res->camera);
     validate(tb, dets, n, frame, res);
     tb->steps++;
 }

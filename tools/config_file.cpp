@@ -62,6 +62,8 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(U32, coast_model, "weak tracks move: 0 by their velocity, 1 by the paper's eq.8-9"),
     GTK_FIELD(F32, filter_gain_x, "velocity filter alpha: share of the innovation the box takes, (0,1]"),
     GTK_FIELD(F32, filter_gain_v, "velocity filter beta: share the centre velocity takes, [0,1]"),
+    GTK_FIELD(U32, camera_estimate, "camera motion from the boxes when none is given: 0 off, 1 shift and scale"),
+    GTK_FIELD(F32, camera_search, "largest camera shift per step the estimate looks for, in mean box heights, (0,10]"),
     // eq.1: random motion model
     GTK_FIELD(F32, box_noise, "epsilon_X (eq.1): gain of the random box perturbation, [0,10]"),
     GTK_FIELD(F32, velocity_noise, "epsilon_V (eq.1): gain of the random velocity perturbation, [0,10]"),

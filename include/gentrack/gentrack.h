@@ -71,6 +71,7 @@ GENTRACK_API uint32_t gentrack_version_number(void);
 #define GENTRACK_FEATURE_CAMERA         0x04u /* camera motion in gentrack_frame */
 #define GENTRACK_FEATURE_GLOBAL_ASSOC   0x08u /* GENTRACK_ASSOC_GLOBAL */
 #define GENTRACK_FEATURE_STATUS_STRINGS 0x10u /* gentrack_strerror's sentences (else one generic string) */
+#define GENTRACK_FEATURE_CAMERA_ESTIMATE 0x20u /* camera motion estimated from the boxes (camera_estimate) */
 /* The GENTRACK_FEATURE_* bits of the linked library. Constant time, never fails. */
 GENTRACK_API uint32_t gentrack_features(void);
 
@@ -147,7 +148,8 @@ typedef enum gentrack_status {
                                           or the id lattice */
     GENTRACK_ERR_UNSUPPORTED = 42,     /* the library was built without the feature this call or
                                           configuration needs (see gentrack_features()) */
-    GENTRACK_STATUS_COUNT_ = 43         /* not a status: number of codes */
+    GENTRACK_ERR_CFG_CAMERA_ESTIMATE = 43, /* camera_estimate unknown, or camera_search not in (0, 10] */
+    GENTRACK_STATUS_COUNT_ = 44         /* not a status: number of codes */
 } gentrack_status;
 
 /* A short English sentence for a status; never NULL (unknown codes get a
@@ -207,6 +209,13 @@ typedef enum gentrack_coast_model {
                                          gated by tau_v */
 } gentrack_coast_model;
 
+/* Camera motion estimated from the boxes when a step is given none
+ * (gentrack_result.camera says what was applied). */
+typedef enum gentrack_camera_estimate_mode {
+    GENTRACK_CAMERA_ESTIMATE_OFF = 0,        /* no camera motion unless the caller gives one */
+    GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE = 1 /* a shift and a scale, x' = s x + tx, y' = s y + ty */
+} gentrack_camera_estimate_mode;
+
 /* An axis-aligned image rectangle in pixels (top-left x, y, width, height). */
 typedef struct gentrack_rect {
     float x, y, w, h;
@@ -257,6 +266,11 @@ typedef struct gentrack_config {
     uint32_t coast_model;       /* gentrack_coast_model */
     float filter_gain_x;        /* velocity filter alpha: share of the innovation the box takes, (0, 1] */
     float filter_gain_v;        /* velocity filter beta: share the centre velocity takes, [0, 1] */
+    uint32_t camera_estimate;   /* gentrack_camera_estimate_mode: when a step gets no camera motion, estimate
+                                   it from the tracks and detections (GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE,
+                                   the default where the build has it) or not (_OFF) */
+    float camera_search;        /* the largest camera shift per step the estimate looks for, in mean box
+                                   heights of the tracks, (0, 10] */
 
     /* eq.1: random motion model */
     float box_noise;            /* epsilon_X: gain of the random box perturbation U_X, [0, 10] */
@@ -672,11 +686,44 @@ typedef struct gentrack_group_event {
     uint32_t track_id;              /* JOINED, LEFT: the track */
 } gentrack_group_event;
 
+/* A camera motion from the previous frame's pixels to this frame's (the
+ * caller's odometry or image registration): ego-motion compensation. */
+typedef enum gentrack_camera_kind {
+    GENTRACK_CAMERA_NONE = 0,       /* a still camera (or no estimate) */
+    GENTRACK_CAMERA_AFFINE = 1,     /* m[0..5]: x' = m0 x + m1 y + m2, y' = m3 x + m4 y + m5 */
+    GENTRACK_CAMERA_HOMOGRAPHY = 2  /* m[0..8] row-major 3x3: x' = (m0 x + m1 y + m2) / (m6 x + m7 y + m8),
+                                       y' = (m3 x + m4 y + m5) / (m6 x + m7 y + m8) */
+} gentrack_camera_kind;
+
+typedef struct gentrack_camera_motion {
+    uint32_t kind;                  /* gentrack_camera_kind */
+    float m[9];
+} gentrack_camera_motion;
+
+/* Where the camera motion a step applied came from (gentrack_result.camera). */
+typedef enum gentrack_camera_source {
+    GENTRACK_CAMERA_FROM_NONE = 0,   /* none applied: a still camera, or an estimate that was not sure */
+    GENTRACK_CAMERA_FROM_CALLER = 1, /* gentrack_frame.camera */
+    GENTRACK_CAMERA_FROM_BOXES = 2   /* estimated from the tracks and detections (camera_estimate) */
+} gentrack_camera_source;
+
+/* The camera motion of one step: what moved the tracks and, for an estimate
+ * (also one that was not applied), what it rests on. */
+typedef struct gentrack_camera_report {
+    gentrack_camera_motion motion;  /* applied this step (kind GENTRACK_CAMERA_NONE: nothing) */
+    uint32_t source;                /* gentrack_camera_source */
+    uint32_t tracks;                /* estimate: tracks that took part (confirmed, matched in the previous
+                                       step); 0 when there was no estimate */
+    uint32_t pairs;                 /* estimate: track-detection pairs that agree with it */
+    float residual;                 /* estimate: rms distance of those pairs from it, in box heights */
+} gentrack_camera_report;
+
 /* The result of one step. Arrays live in the tracker's arena and stay valid
  * until the next gentrack_step or gentrack_reset. */
 /* The stages of gentrack_step, for the per-stage times of gentrack_set_clock. */
 typedef enum gentrack_stage {
     GENTRACK_STAGE_INGEST = 0,  /* detections validated and capped, their descriptors */
+    GENTRACK_STAGE_CAMERA,      /* camera motion: the caller's or the estimate from the boxes, applied */
     GENTRACK_STAGE_PREDICT,     /* constant-velocity prediction, neighbour search (eq.4's Psi) */
     GENTRACK_STAGE_SAMPLE,      /* particle sampling (eq.1) */
     GENTRACK_STAGE_PSO,         /* PSO moves and fitness (eq.2-4), particle descriptors */
@@ -699,6 +746,7 @@ typedef struct gentrack_result {
     uint32_t n_group_events;        /* 0 in global mode */
     const gentrack_group_event *group_events;
     gentrack_counters counters;
+    gentrack_camera_report camera;  /* the camera motion applied before predicting */
     /* ticks of the clock set by gentrack_set_clock spent in each stage of
      * this step (all 0 without a clock); they add up to the whole step but
      * for the few calls that read the clock */
@@ -713,20 +761,6 @@ typedef enum gentrack_time_kind {
                                        wraps after 49.7 days is fine) */
     GENTRACK_TIME_DT = 2            /* dt_s is the seconds since the previous step */
 } gentrack_time_kind;
-
-/* A camera motion from the previous frame's pixels to this frame's (the
- * caller's odometry or image registration): ego-motion compensation. */
-typedef enum gentrack_camera_kind {
-    GENTRACK_CAMERA_NONE = 0,       /* a still camera (or no estimate) */
-    GENTRACK_CAMERA_AFFINE = 1,     /* m[0..5]: x' = m0 x + m1 y + m2, y' = m3 x + m4 y + m5 */
-    GENTRACK_CAMERA_HOMOGRAPHY = 2  /* m[0..8] row-major 3x3: x' = (m0 x + m1 y + m2) / (m6 x + m7 y + m8),
-                                       y' = (m3 x + m4 y + m5) / (m6 x + m7 y + m8) */
-} gentrack_camera_kind;
-
-typedef struct gentrack_camera_motion {
-    uint32_t kind;                  /* gentrack_camera_kind */
-    float m[9];
-} gentrack_camera_motion;
 
 /*
  * One step's input. gentrack_frame_init() fills the defaults (no

@@ -1,0 +1,391 @@
+#include "egomotion.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "geometry.h"
+/* The model x' = s x + tx, y' = s y + ty in coordinates relative to the
+ * image centre (so the sums of squares stay far inside float precision). */
+typedef struct ego_model {
+    float s, tx, ty;
+} ego_model;
+
+/* What every pass needs. */
+typedef struct ego_ctx {
+    const gentrack_config *cfg;
+    const gentrack_tracks *tr;
+    const gentrack_dets *d;
+    float steps;
+    float cx, cy;   /* image centre; coordinates below are relative to it */
+    int moving_only; /* only tracks matched twice or more (with a velocity) take part */
+} ego_ctx;
+
+/* A box as its four edges, x0 < x1 and y0 < y1, and which of them are
+ * inside the image: an edge on the image's border is where the picture
+ * ends, not where the person does, and does not follow the camera. */
+typedef struct ego_edges {
+    float e[4];     /* x0, y0, x1, y1 */
+    uint8_t in[4];
+} ego_edges;
+
+/* One track-detection pair: the edges both boxes have inside the image
+ * (at least one along each axis, else the pair takes no part). */
+typedef struct ego_pair {
+    const ego_edges *p, *q;
+    uint8_t use[4];
+} ego_pair;
+
+/* One refinement pass: least-squares sums over the used edges of its pairs,
+ * per axis (x edges, y edges): weight, sums of track and detection edges,
+ * of their squares and products; their squared residual against no motion
+ * (still); the residual of the pairs in box heights (r2); and the robust
+ * loss of the model the pass used (see ego_loss_of). */
+typedef struct ego_sums {
+    float w[2], p[2], q[2], pp[2], pq[2];
+    float still, r2, wr, loss;
+    uint32_t n;
+} ego_sums;
+
+/* A track takes part when it was matched at most GENTRACK_EGO_MAX_LOST
+ * nominal frames ago (its box is near where its person was) and, with
+ * moving_only, twice or more (it has a velocity: a track born in the
+ * previous step cannot tell a person who walks from a camera that moves). */
+static int ego_takes_part(const gentrack_tracks *tr, uint32_t t, int moving_only)
+{
+    return tr->lost[t] <= GENTRACK_EGO_MAX_LOST && (!moving_only || tr->hits[t] >= 2u) &&
+           gentrack_box_valid(&tr->box[t]);
+}
+
+static void ego_edges_of(const ego_ctx *c, const gentrack_box *b, ego_edges *out)
+{
+    const float u = b->u - c->cx, v = b->v - c->cy;
+    out->e[0] = u - 0.5f * b->w;
+    out->e[1] = v - 0.5f * b->h;
+    out->e[2] = u + 0.5f * b->w;
+    out->e[3] = v + 0.5f * b->h;
+    out->in[0] = out->e[0] > GENTRACK_EGO_EDGE - c->cx;
+    out->in[1] = out->e[1] > GENTRACK_EGO_EDGE - c->cy;
+    out->in[2] = out->e[2] < c->cx - GENTRACK_EGO_EDGE;
+    out->in[3] = out->e[3] < c->cy - GENTRACK_EGO_EDGE;
+}
+
+/* Track t's box carried by its velocity over the step, as edges; 0 when the
+ * track takes no part. */
+static int ego_track(const ego_ctx *c, uint32_t t, ego_edges *p)
+{
+    const float *v = &c->tr->vel[4 * t];
+    gentrack_box b;
+    if (!ego_takes_part(c->tr, t, c->moving_only))
+        return 0;
+    b = c->tr->box[t];
+    b.u += v[0] * c->steps;
+    b.v += v[1] * c->steps;
+    b.w = b.w + v[2] * c->steps < 1.0f ? 1.0f : b.w + v[2] * c->steps;
+    b.h = b.h + v[3] * c->steps < 1.0f ? 1.0f : b.h + v[3] * c->steps;
+    ego_edges_of(c, &b, p);
+    return 1;
+}
+
+/* The pair of track t (edges p) and detection k (edges q) may be one person:
+ * the class (unless match_across_classes), the heights (size_gate, after the
+ * model's scale s) and an edge along each axis inside the image in both. */
+static int ego_pair_of(const ego_ctx *c, uint32_t t, uint32_t k, const ego_edges *p, const ego_edges *q, float s,
+                       ego_pair *out)
+{
+    const float g = c->cfg->size_gate, h = c->d->box[k].h, ph = s * (p->e[3] - p->e[1]);
+    uint32_t i;
+    if (!c->cfg->match_across_classes && c->tr->cls[t] != c->d->cls[k])
+        return 0;
+    if (g > 0.0f && !(h <= g * ph && ph <= g * h))
+        return 0;
+    out->p = p;
+    out->q = q;
+    for (i = 0; i < 4; i++)
+        out->use[i] = p->in[i] && q->in[i];
+    return (out->use[0] || out->use[2]) && (out->use[1] || out->use[3]);
+}
+
+/* The pair's residual under model m along axis a (0: x, 1: y): the mean over
+ * its used edges of detection minus mapped track. */
+static float ego_residual(const ego_pair *pr, const ego_model *m, uint32_t a)
+{
+    const float t = a ? m->ty : m->tx;
+    float sum = 0.0f;
+    uint32_t i, n = 0;
+    for (i = a; i < 4; i += 2)
+        if (pr->use[i]) {
+            sum += pr->q->e[i] - (m->s * pr->p->e[i] + t);
+            n++;
+        }
+    return sum / (float)n;
+}
+
+/* One track's share of a model's robust loss: its nearest detection's
+ * squared residual in box heights (dd / h^2), at most
+ * GENTRACK_EGO_TOLERANCE^2, which is also what a track with no detection
+ * there pays (a truncated quadratic: outliers cost the same however far). */
+static float ego_loss_of(float dd, float h)
+{
+    const float tau2 = GENTRACK_EGO_TOLERANCE * GENTRACK_EGO_TOLERANCE, e = dd / (h * h);
+    return e < tau2 ? e : tau2;
+}
+
+/* Adds pair pr (weight w) to the sums, edge by edge. */
+static void ego_add(ego_sums *z, const ego_pair *pr, float w)
+{
+    uint32_t i;
+    for (i = 0; i < 4; i++)
+        if (pr->use[i]) {
+            const float p = pr->p->e[i], q = pr->q->e[i];
+            const uint32_t a = i & 1u;
+            z->w[a] += w;
+            z->p[a] += w * p;
+            z->q[a] += w * q;
+            z->pp[a] += w * p * p;
+            z->pq[a] += w * p * q;
+            z->still += w * (q - p) * (q - p);
+        }
+}
+
+/* Pair pr's residual under m votes, with the detection's confidence, in the
+ * GENTRACK_EGO_BINS^2 histogram over shifts in (-R, R)^2. */
+static void ego_vote(float *bins, float R, float dx, float dy, float conf)
+{
+    const uint32_t B = GENTRACK_EGO_BINS;
+    const float bin = 2.0f * R / (float)B;
+    uint32_t ix, iy;
+    if (!(fabsf(dx) < R && fabsf(dy) < R))
+        return;
+    ix = (uint32_t)((dx + R) / bin);
+    iy = (uint32_t)((dy + R) / bin);
+    bins[(iy < B ? iy : B - 1u) * B + (ix < B ? ix : B - 1u)] += conf;
+}
+
+/* The centre of the histogram's best 2 x 2 window of bins: of equals, the
+ * one nearest no motion, then the first in row order. */
+static void ego_mode(const float *bins, float R, float *gx, float *gy)
+{
+    const uint32_t B = GENTRACK_EGO_BINS;
+    float best = -1.0f;
+    uint32_t ix, iy, bx = 0, by = 0, bd = 0;
+    for (iy = 0; iy + 1u < B; iy++)
+        for (ix = 0; ix + 1u < B; ix++) {
+            const float *r = &bins[iy * B + ix];
+            const float sum = (r[0] + r[1]) + (r[B] + r[B + 1u]);
+            /* windows are named by their lower bin; B / 2 - 1 and B / 2 hold
+             * no motion (B odd: its bin is B / 2) */
+            const uint32_t ox = ix + 1u > B / 2u ? ix + 1u - B / 2u : B / 2u - ix;
+            const uint32_t oy = iy + 1u > B / 2u ? iy + 1u - B / 2u : B / 2u - iy;
+            if (sum > best || (sum == best && ox + oy < bd)) {
+                best = sum;
+                bx = ix;
+                by = iy;
+                bd = ox + oy;
+            }
+        }
+    *gx = -R + (float)(bx + 1u) * 2.0f * R / (float)B;
+    *gy = -R + (float)(by + 1u) * 2.0f * R / (float)B;
+}
+
+/* One pass over the tracks that take part and the detections near where
+ * model m puts them: each track takes its nearest detection within tol
+ * pixels plus frac of its height, and the pair goes into the sums, weighted
+ * by the detection's confidence; every track adds its share of m's robust
+ * loss. With bins (the first pass, m no motion), every pair within R also
+ * votes (step 1). */
+static void ego_pass(const ego_ctx *c, const ego_model *m, float tol, float frac, float *bins, float R,
+                     ego_sums *z)
+{
+    uint32_t t, k;
+    memset(z, 0, sizeof(*z));
+    for (t = 0; t < c->tr->n; t++) {
+        ego_edges p, q;
+        ego_pair pr;
+        float lim, win, h, pu, pv, bd = FLT_MAX;
+        int32_t bk = -1;
+        if (!ego_track(c, t, &p))
+            continue;
+        h = m->s * (p.e[3] - p.e[1]);
+        lim = tol + frac * h;
+        win = bins ? R : lim;
+        pu = m->s * 0.5f * (p.e[0] + p.e[2]) + m->tx;
+        pv = m->s * 0.5f * (p.e[1] + p.e[3]) + m->ty;
+        for (k = 0; k < c->d->n; k++) {
+            float dx, dy, dd;
+            if (!(fabsf(c->d->box[k].u - c->cx - pu) <= win + c->d->box[k].w) ||
+                !(fabsf(c->d->box[k].v - c->cy - pv) <= win + c->d->box[k].h))
+                continue;
+            ego_edges_of(c, &c->d->box[k], &q);
+            if (!ego_pair_of(c, t, k, &p, &q, m->s, &pr))
+                continue;
+            dx = ego_residual(&pr, m, 0);
+            dy = ego_residual(&pr, m, 1);
+            if (bins)
+                ego_vote(bins, R, dx, dy, c->d->conf[k]);
+            dd = dx * dx + dy * dy;
+            if (dd <= lim * lim && dd < bd) {
+                bk = (int32_t)k;
+                bd = dd;
+            }
+        }
+        z->loss += ego_loss_of(bd, h);
+        if (bk >= 0) {
+            /* the pair again (its edges were the loop's) */
+            const float w = c->d->conf[bk] > 0.0f ? c->d->conf[bk] : 0.0f;
+            ego_edges_of(c, &c->d->box[bk], &q);
+            (void)ego_pair_of(c, t, (uint32_t)bk, &p, &q, m->s, &pr);
+            ego_add(z, &pr, w);
+            z->r2 += w * bd / (h * h);
+            z->wr += w;
+            z->n++;
+        }
+    }
+}
+
+/* The spread of the track edges the scale rests on, and their product with
+ * the detection edges, both about each axis's means. */
+static void ego_moments(const ego_sums *z, float *sxx, float *sxy)
+{
+    uint32_t a;
+    *sxx = 0.0f;
+    *sxy = 0.0f;
+    for (a = 0; a < 2; a++) {
+        *sxx += z->pp[a] - z->p[a] * z->p[a] / z->w[a];
+        *sxy += z->pq[a] - z->p[a] * z->q[a] / z->w[a];
+    }
+}
+
+/* The least-squares shift and scale of the sums (the scale 1 when
+ * fixed_scale); 0 when they hold no weight along an axis. */
+static int ego_fit(const ego_sums *z, int fixed_scale, ego_model *m)
+{
+    float sxx, sxy;
+    if (!(z->w[0] > 0.0f) || !(z->w[1] > 0.0f))
+        return 0;
+    ego_moments(z, &sxx, &sxy);
+    m->s = sxx > 0.0f && !fixed_scale ? sxy / sxx : 1.0f;
+    m->tx = (z->q[0] - m->s * z->p[0]) / z->w[0];
+    m->ty = (z->q[1] - m->s * z->p[1]) / z->w[1];
+    return isfinite(m->s) && isfinite(m->tx) && isfinite(m->ty);
+}
+
+/* The gain a model must show over n tracks: GENTRACK_EGO_GAIN, raised for
+ * few tracks (n / (n - 2), n >= 3), where a shift fits by chance what their
+ * own motion does. */
+static float ego_gain(uint32_t n)
+{
+    return GENTRACK_EGO_GAIN * (float)n / (float)(n - 2u);
+}
+
+/* Whether the scale earns its place: it divides the squared residual the
+ * shift alone leaves on the pairs by at least ego_gain(pairs). By least
+ * squares on the same edges, still - shift = sum over the axes of
+ * w |mean shift|^2, and shift - fit = sxx (s - 1)^2 (the shifts optimal for
+ * each scale). */
+static int ego_scale_earns(const ego_sums *z, const ego_model *m)
+{
+    float sxx, sxy, shift_left = z->still, scale_gain, fit_left;
+    uint32_t a;
+    ego_moments(z, &sxx, &sxy);
+    for (a = 0; a < 2; a++) {
+        const float d = (z->q[a] - z->p[a]) / z->w[a];
+        shift_left -= z->w[a] * d * d;
+    }
+    scale_gain = sxx > 0.0f ? sxx * (m->s - 1.0f) * (m->s - 1.0f) : 0.0f;
+    fit_left = shift_left - scale_gain;
+    return scale_gain > 0.0f && shift_left >= ego_gain(z->n) * (fit_left > 0.0f ? fit_left : 0.0f);
+}
+
+/* Whether model m moves the pairs' edges by at least min_shift pixels, root
+ * mean square: a smaller estimate is within what people's own motion and
+ * the detections' noise make of a still camera, and a track a few pixels off
+ * still finds its detection. Per axis the mean square of (s - 1) e + t over
+ * the edges e is (s - 1)^2 <e^2> + 2 (s - 1) t <e> + t^2. */
+static int ego_moves_enough(const ego_sums *z, const ego_model *m, float min_shift)
+{
+    const float ds = m->s - 1.0f, t[2] = {m->tx, m->ty};
+    float ms = 0.0f;
+    uint32_t a;
+    for (a = 0; a < 2; a++)
+        ms += (ds * ds * z->pp[a] + 2.0f * ds * t[a] * z->p[a]) / z->w[a] + t[a] * t[a];
+    return ms >= min_shift * min_shift;
+}
+
+void gentrack_egomotion_estimate(const gentrack_config *cfg, const gentrack_tracks *tr, const gentrack_dets *d,
+                                 float steps, float *scratch, gentrack_camera_report *rep)
+{
+    ego_ctx c;
+    ego_model m;
+    ego_sums z;
+    float hsum = 0.0f, R, still;
+    uint32_t t, n = 0;
+
+    memset(rep, 0, sizeof(*rep));
+    rep->motion.kind = GENTRACK_CAMERA_NONE;
+    rep->source = GENTRACK_CAMERA_FROM_NONE;
+    c.cfg = cfg;
+    c.tr = tr;
+    c.d = d;
+    c.steps = steps;
+    c.cx = 0.5f * (float)cfg->image_width;
+    c.cy = 0.5f * (float)cfg->image_height;
+    /* the tracks with a velocity, or, when there are too few (a start, or
+     * every track lost to a camera that moved more than association
+     * bridges), every recent one, holding the estimate to a shift that large */
+    for (c.moving_only = 1; c.moving_only >= 0 && n < GENTRACK_EGO_MIN_PAIRS; c.moving_only--) {
+        hsum = 0.0f;
+        n = 0;
+        for (t = 0; t < tr->n; t++) {
+            ego_edges p;
+            if (ego_track(&c, t, &p)) {
+                hsum += p.e[3] - p.e[1];
+                n++;
+            }
+        }
+    }
+    c.moving_only = c.moving_only + 1;
+    rep->tracks = n;
+    R = n > 0 ? cfg->camera_search * hsum / (float)n : 0.0f;
+    if (n < GENTRACK_EGO_MIN_PAIRS || d->n == 0 || !(R > 0.0f) || !isfinite(R))
+        return;
+    /* step 1 (with the loss of no motion: a step whose tracks all lie near a
+     * detection where they are has nothing to estimate), then step 2 twice */
+    m.s = 1.0f;
+    m.tx = 0.0f;
+    m.ty = 0.0f;
+    memset(scratch, 0, (size_t)GENTRACK_EGO_BINS * GENTRACK_EGO_BINS * sizeof(float));
+    ego_pass(&c, &m, 0.0f, GENTRACK_EGO_TOLERANCE, scratch, R, &z);
+    still = z.loss;
+    if (still <= (float)n * GENTRACK_EGO_MIN_SHIFT * GENTRACK_EGO_MIN_SHIFT)
+        return;
+    ego_mode(scratch, R, &m.tx, &m.ty);
+    ego_pass(&c, &m, 3.0f * R / (float)GENTRACK_EGO_BINS, 0.0f, NULL, R, &z);
+    if (!ego_fit(&z, 0, &m))
+        return;
+    ego_pass(&c, &m, 0.0f, GENTRACK_EGO_TOLERANCE, NULL, R, &z);
+    if (!ego_fit(&z, 0, &m))
+        return;
+    rep->pairs = z.n;
+    rep->residual = z.wr > 0.0f ? sqrtf(z.r2 / z.wr) : 0.0f;
+    /* step 3: enough pairs, a model that divides the robust loss of no
+     * motion by ego_gain (the loss of the model that chose the pairs: the
+     * fit to them only lowers it), the scale only where it earns its place,
+     * and a plausible one */
+    if (z.n < GENTRACK_EGO_MIN_PAIRS || !(ego_gain(n) * z.loss <= still))
+        return;
+    if (!ego_scale_earns(&z, &m) && !ego_fit(&z, 1, &m))
+        return;
+    if (!(m.s >= GENTRACK_EGO_SCALE_MIN) || !(m.s <= GENTRACK_EGO_SCALE_MAX))
+        return;
+    if (!ego_moves_enough(&z, &m, (c.moving_only ? GENTRACK_EGO_MIN_SHIFT : GENTRACK_EGO_MIN_SHIFT_NEW) * hsum / (float)n))
+        return;
+    /* back to image coordinates: x' - cx = s (x - cx) + tx */
+    rep->motion.kind = GENTRACK_CAMERA_AFFINE;
+    rep->motion.m[0] = m.s;
+    rep->motion.m[1] = 0.0f;
+    rep->motion.m[2] = m.tx + c.cx - m.s * c.cx;
+    rep->motion.m[3] = 0.0f;
+    rep->motion.m[4] = m.s;
+    rep->motion.m[5] = m.ty + c.cy - m.s * c.cy;
+    rep->source = GENTRACK_CAMERA_FROM_BOXES;
+}
