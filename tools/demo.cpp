@@ -82,6 +82,10 @@ const char *kUsage =
     "  --cmc-width W    frames wider than W are scaled down to W for --cmc (default 960;\n"
     "                   0: never)\n"
     "  --save-cmc FILE  also write --cmc's estimates as a --cmc-file\n"
+    "  --save-camera FILE  write the camera motion each step applied (the library's\n"
+    "                   estimate from the boxes, camera_estimate, or the one given) as a\n"
+    "                   --cmc-file, with a comment per step: where it came from, how many\n"
+    "                   track-detection pairs supported it\n"
     "  --show           show the annotated frames in a window\n"
     "  --print-config   print the effective configuration and exit\n"
     "  --quiet          no progress bar or summary\n"
@@ -99,6 +103,7 @@ struct Options {
     bool show = false, print_config = false, quiet = false, no_appearance = false;
     std::string appearance = "hog-colour";
     std::string cmc_file, save_cmc; // --cmc-file, --save-cmc
+    std::string save_camera;        // --save-camera
     bool cmc = false;               // --cmc: estimate from the images
     bool have_cmc_model = false, have_cmc_width = false;
     gtk::CmcEstimator::Model cmc_model = gtk::CmcEstimator::Model::Homography;
@@ -205,6 +210,7 @@ Options parse_args(int argc, char **argv)
             o.have_cmc_width = true;
         }
         else if (a == "--save-cmc") o.save_cmc = value();
+        else if (a == "--save-camera") o.save_camera = value();
         else if (a == "--show") o.show = true;
         else if (a == "--print-config") o.print_config = true;
         else if (a == "--quiet") o.quiet = true;
@@ -239,9 +245,12 @@ Options parse_args(int argc, char **argv)
     if ((o.have_cmc_model || o.have_cmc_width || !o.save_cmc.empty()) && !o.cmc)
         die(std::string(o.have_cmc_model ? "--cmc-model" : o.have_cmc_width ? "--cmc-width" : "--save-cmc") +
             " needs --cmc (it is about the estimate from the images)");
-    for (const std::string *other : {&o.out, &o.video, &o.save_det})
+    for (const std::string *other : {&o.out, &o.video, &o.save_det, &o.save_camera})
         if (!o.save_cmc.empty() && !other->empty() && fs::path(o.save_cmc) == fs::path(*other))
             die("--save-cmc and another output name the same file '" + o.save_cmc + "'");
+    for (const std::string *other : {&o.out, &o.video, &o.save_det, &o.cmc_file})
+        if (!o.save_camera.empty() && !other->empty() && fs::path(o.save_camera) == fs::path(*other))
+            die("--save-camera and another file name the same file '" + o.save_camera + "'");
     if (o.out.empty() && !o.print_config)
         die("--out FILE is required (see --help)");
     return o;
@@ -476,6 +485,30 @@ void dashed_rect(cv::Mat &img, cv::Rect r, cv::Scalar c)
     line({r.x + r.width, r.y}, r.br());
     line(r.br(), {r.x, r.y + r.height});
     line({r.x, r.y + r.height}, r.tl());
+}
+
+// One step's camera motion as a --cmc-file line (none when nothing moved the
+// tracks), after a comment that says where it came from.
+void save_camera(gtk::CmcWriter &w, int frame, const gentrack_camera_report &cam)
+{
+    char text[160];
+    if (cam.source == GENTRACK_CAMERA_FROM_CALLER)
+        std::snprintf(text, sizeof text, "frame %d: given", frame);
+    else if (cam.source == GENTRACK_CAMERA_FROM_BOXES)
+        std::snprintf(text, sizeof text, "frame %d: estimated from the boxes: %u of %u tracks agree, residual %.3f box heights",
+                      frame, cam.pairs, cam.tracks, (double)cam.residual);
+    else
+        std::snprintf(text, sizeof text, "frame %d: still (an estimate from %u of %u tracks, not applied)", frame,
+                      cam.pairs, cam.tracks);
+    w.comment(text);
+    if (cam.motion.kind == GENTRACK_CAMERA_NONE)
+        return;
+    gtk::Motion m;
+    m.none = false;
+    m.projective = cam.motion.kind == GENTRACK_CAMERA_HOMOGRAPHY;
+    for (int i = 0; i < (m.projective ? 9 : 6); i++)
+        m.m[i] = cam.motion.m[i];
+    w.write(frame, m);
 }
 
 void annotate(cv::Mat &img, const gentrack_result &res, int frame, double ms)
@@ -804,6 +837,10 @@ int run(const Options &o)
         det_writer = std::make_unique<gtk::ResultsWriter>(o.save_det);
     if (!o.save_cmc.empty())
         cmc_writer = std::make_unique<gtk::CmcWriter>(o.save_cmc);
+    std::unique_ptr<gtk::CmcWriter> camera_writer;
+    if (!o.save_camera.empty())
+        camera_writer = std::make_unique<gtk::CmcWriter>(o.save_camera);
+    uint64_t estimated_steps = 0; // steps the library moved by its estimate from the boxes
     cv::VideoWriter video;
     if (!o.video.empty()) {
         const bool avi = fs::path(o.video).extension() == ".avi";
@@ -926,6 +963,9 @@ int run(const Options &o)
             fail("frame " + std::to_string(f) + ": gentrack_step_frame: " + gentrack_strerror(st) +
                  (motion.none ? "" : " (with a camera motion)"));
         prev_f = f;
+        estimated_steps += res.camera.source == GENTRACK_CAMERA_FROM_BOXES;
+        if (camera_writer)
+            save_camera(*camera_writer, f, res.camera);
         camera_skipped += res.counters.camera_skipped;
         step_ms.push_back(ms);
         live_tracks = res.n_tracks;
@@ -965,6 +1005,8 @@ int run(const Options &o)
         det_writer->commit();
     if (cmc_writer)
         cmc_writer->commit();
+    if (camera_writer)
+        camera_writer->commit();
     if (video.isOpened())
         video.release();
     // a det.txt that goes on after the video's last frame (not read to the end: unknown)
@@ -998,6 +1040,10 @@ int run(const Options &o)
                          step_ms.empty() ? 0.0 : (double)detector->found / (double)step_ms.size(),
                          detector->found ? detector->weight_min : 0.0, detector->found ? detector->weight_max : 0.0,
                          o.save_det.empty() ? "" : " | saved: ", o.save_det.c_str());
+        if (cfg.camera_estimate != GENTRACK_CAMERA_ESTIMATE_OFF)
+            std::fprintf(stderr, "camera: estimated from the boxes and applied in %llu of %zu steps%s%s\n",
+                         (unsigned long long)estimated_steps, step_ms.size(),
+                         o.save_camera.empty() ? "" : " | saved: ", o.save_camera.c_str());
         if (!o.cmc_file.empty())
             std::fprintf(stderr, "cmc: %s, a motion in %llu of %zu steps | tracks not mapped %llu\n",
                          o.cmc_file.c_str(), (unsigned long long)camera_steps, step_ms.size(),

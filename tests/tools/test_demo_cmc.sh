@@ -120,7 +120,10 @@ demo --seq "$seq" --out "$tmp/frames.txt" --no-appearance --cmc-file "$seq/cmc.t
 # 4. a still camera: cmc.txt is the identity, the results do not change at all
 "$bin/gentrack-sim" --out "$tmp/still" --preset robot --frames 40 --seed 13 >/dev/null 2>&1 \
     || { echo "FAIL: gentrack-sim still"; exit 1; }
-demo --seq "$tmp/still" --out "$tmp/s0.txt" --seed 1
+# (without the library's own estimate from the boxes, which a given motion
+# replaces: an identity given must be the same as none at all)
+printf 'camera_estimate = 0\n' >"$tmp/noest.cfg"
+demo --seq "$tmp/still" --out "$tmp/s0.txt" --seed 1 --config "$tmp/noest.cfg"
 ! says "hint:" && ok "no hint for a still camera's identity cmc.txt" || bad "hint for a still camera"
 demo --seq "$tmp/still" --out "$tmp/s1.txt" --seed 1 --cmc-file "$tmp/still/cmc.txt" --quiet
 demo --seq "$tmp/still" --out "$tmp/s2.txt" --seed 1 --cmc-file "$tmp/still/cmc_affine.txt" --quiet
