@@ -270,8 +270,13 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
         fi
         grep -E '^(frame|total) ' "$m7/target.txt" >"$m7/target.crc" || true
         grep -E '^(frame|total) ' "$m7/host.txt" >"$m7/host.crc" || true
-        if [ "$(grep -c '^frame ' "$m7/target.crc")" -eq 300 ] && cmp -s "$m7/target.crc" "$m7/host.crc"; then
-            echo "OK: the 300 frame checksums and the total are the same on the Cortex-M7 and on the host"
+        grep '^pan ' "$m7/target.txt" >"$m7/target.pan" || true
+        grep '^pan ' "$m7/host.txt" >"$m7/host.pan" || true
+        if [ "$(grep -c '^frame ' "$m7/target.crc")" -eq 300 ] && cmp -s "$m7/target.crc" "$m7/host.crc" &&
+            [ "$(grep -c '^pan ' "$m7/target.pan")" -eq 60 ] && cmp -s "$m7/target.pan" "$m7/host.pan"; then
+            echo "OK: the 300 frame checksums and the total are the same on the Cortex-M7 and on the host," \
+                "and the 60 of the panning scene, whose camera motion is estimated from the boxes" \
+                "($(awk '$6 == 2' "$m7/target.pan" | wc -l) steps applied an estimate)"
             passed=$((passed + 1))
         else
             echo "FAIL: the Cortex-M7 example's checksums are not the host's:"
@@ -279,6 +284,7 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
                  t[FNR] != $0 { printf "  first difference, line %d\n  target: %s\n  host:   %s\n", FNR, t[FNR], $0; d = 1; exit }
                  END { if (!d) printf "  target %d lines, host %d (300 frames and a total expected)\n", n, FNR }' \
                 "$m7/target.crc" "$m7/host.crc"
+            diff "$m7/target.pan" "$m7/host.pan" | head -n 4
             failed=$((failed + 1)); summary; exit 1
         fi
         over=0
@@ -332,13 +338,15 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
         # "Leaving features out"): a
         # robot's firmware keeps camera motion, groups, classes, time, track
         # history and save/restore, and leaves out the appearance descriptors,
-        # the global association mode (the paper's ablation baseline) and the
+        # the global association mode (the paper's ablation baseline), the
+        # camera estimate from the boxes (a robot passes its odometry) and the
         # status sentences. Its example must give the full build's checksums
-        # (none of those changes the ids or boxes of this motion-only,
-        # clustered scene) and the library code it links must fit
-        # CODE_BUDGET: both hard failures. The features suite runs on the
+        # for the 300 frames (none of those changes the ids or boxes of this
+        # motion-only, clustered scene of a still camera; the panning scene
+        # after it does differ without the estimate) and the library code it
+        # links must fit CODE_BUDGET: both hard failures. The features suite runs on the
         # host with every switch left out, so each one's refusals are tested.
-        fw="-Dstatus_strings=false -Dleave_out=appearance,global_assoc"
+        fw="-Dstatus_strings=false -Dleave_out=appearance,global_assoc,camera_estimate"
         all_out="-Dstatus_strings=false -Dleave_out=appearance,groups,camera,global_assoc"
         # shellcheck disable=SC2086
         setup "$root/arm-fw" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
@@ -374,7 +382,7 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
         # What each switch saves on its own, left out of the full library:
         # the library code the example links, reported (docs/memory.md).
         echo "Cortex-M7 library code each switch saves, left out of the full build alone ($lib_code bytes):"
-        for sw in appearance groups camera global_assoc status_strings; do
+        for sw in appearance groups camera camera_estimate global_assoc status_strings; do
             if [ "$sw" = status_strings ]; then opt=-Dstatus_strings=false; else opt=-Dleave_out=$sw; fi
             setup "$root/arm-no-$sw" --cross-file cross/arm-none-eabi-cortex-m7.ini -Dtests=disabled \
                 -Dtools=disabled -Dexamples=enabled -Dbuildtype=minsize -Db_ndebug=true "$opt"

@@ -12,8 +12,13 @@
  * where the checksum covers the raw bits of every reported track's id, box,
  * velocities, penalty and age, then the live track count. At the end:
  *     total crc <FNV-1a 32 of the frame checksums> frames 300
+ * Then the tracker is reset and a second scene is seen by a camera that
+ * pans back and forth, its motion not given, so the tracker estimates it
+ * from the boxes (camera_estimate); after each of its 60 steps
+ *     pan <n> crc <checksum> camera <source> <pairs>
+ * where the checksum also covers the camera motion the step applied.
  * tests/run_all.sh runs it under QEMU and on the host and fails when a line
- * differs. On the target (platform_measures()) it also prints the stack
+ * differs (the pan lines only for a build with the estimate). On the target (platform_measures()) it also prints the stack
  * high-water mark of every public call it makes and the instructions per
  * gentrack_step. No heap, no stdio: the platform layer (platform.h) writes
  * the strings this file formats. */
@@ -288,6 +293,18 @@ static uint32_t frame_crc(const gentrack_result *res, uint32_t *shown)
     return fnv_u32(h, res->n_tracks);
 }
 
+/* The camera motion a step applied, into a frame checksum. */
+static uint32_t camera_crc(uint32_t h, const gentrack_result *res)
+{
+    uint32_t i;
+    h = fnv_u32(h, res->camera.source);
+    h = fnv_u32(h, res->camera.pairs);
+    h = fnv_f32(h, res->camera.residual);
+    for (i = 0; i < 6u; i++)
+        h = fnv_f32(h, res->camera.motion.m[i]);
+    return h;
+}
+
 /* ---- measurements (target only) ------------------------------------------ */
 
 enum {
@@ -385,6 +402,52 @@ static void report_measurements(size_t arena_used)
 
 /* ---- the run ----------------------------------------------------------------- */
 
+#define PAN_FRAMES 60u
+#define PAN_SPEED (10 * SUB) /* 1/SUB pixel per frame */
+#define PAN_HALF 6u          /* frames each way: +-60 pixels */
+
+/* The camera's offset at frame f, 1/SUB pixel: a triangle wave. */
+static int32_t pan_offset(uint32_t f)
+{
+    const uint32_t ph = f % (4u * PAN_HALF);
+    const int32_t steps = ph < PAN_HALF ? (int32_t)ph
+                        : ph < 3u * PAN_HALF ? (int32_t)(2u * PAN_HALF) - (int32_t)ph
+                                             : (int32_t)ph - (int32_t)(4u * PAN_HALF);
+    return PAN_SPEED * steps;
+}
+
+/* The second scene: everyone seen through the panning camera. */
+static void pan_run(gentrack_tracker *trk)
+{
+    gentrack_result res;
+    gentrack_status st;
+    uint32_t f, i;
+    if (gentrack_reset(trk) != GENTRACK_OK)
+        fail("gentrack_reset", NULL);
+    rng_state = 0x9E3779B9u;
+    scene_init();
+    for (f = 1; f <= PAN_FRAMES; f++) {
+        uint32_t n, crc, shown;
+        scene_move();
+        n = scene_detect(f);
+        for (i = 0; i < n; i++)
+            dets[i].x -= px(pan_offset(f));
+        st = gentrack_step(trk, dets, n, f, &res);
+        if (st != GENTRACK_OK)
+            fail("gentrack_step (pan)", gentrack_strerror(st));
+        crc = camera_crc(frame_crc(&res, &shown), &res);
+        out_str("pan ");
+        out_u32(f);
+        out_str(" crc ");
+        out_hex(crc);
+        out_str(" camera ");
+        out_u32(res.camera.source);
+        out_str(" ");
+        out_u32(res.camera.pairs);
+        out_end();
+    }
+}
+
 int main(void)
 {
     gentrack_config cfg;
@@ -467,5 +530,6 @@ int main(void)
     out_end();
     if (platform_measures())
         report_measurements(diag.arena_bytes);
+    pan_run(trk);
     return 0;
 }
