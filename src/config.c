@@ -89,6 +89,8 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->min_match_iou = 0.3f; /* SORT's iou_threshold */
 
     cfg->birth_confidence = 0.8f;
+    cfg->score_scale = 0.0f; /* auto: probabilities as they are, other scales by their running quantile */
+    cfg->score_quantile = 0.75f;
     cfg->report_penalty = 0.0f;
 
     cfg->appearance_weight = 0.2f;
@@ -218,6 +220,8 @@ static const cfg_rule rules[] = {
     RANGE(LIFECYCLE, birth_confidence, B_0, B_1),
     RANGE(LIFECYCLE, report_penalty, B_0, B_1),
     RANGE(LIFECYCLE, report_coast_s, B_0 | HI_FIELD, F(max_coast_s)),
+    RANGE(SCORES, score_scale, B_0, B_1E6),
+    RANGE(SCORES, score_quantile, B_0 | OPEN_LO, B_1),
     RANGE(APPEARANCE, appearance_weight, B_0, B_1),
     RANGE(APPEARANCE, appearance_distance, B_0 | OPEN_LO, B_2),
     RANGE(APPEARANCE, appearance_rate, B_0 | OPEN_LO, B_1),

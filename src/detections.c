@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "scores.h"
+
 /* Also rejects boxes whose centre overflows float (x + w/2 = inf) and sides
  * above GENTRACK_MAX_BOX_SIDE, so every box the pipeline sees has areas and
  * squared sides far inside float range. */
@@ -12,16 +14,12 @@ int gentrack_det_usable(const gentrack_detection *d)
            b.h <= GENTRACK_MAX_BOX_SIDE && !isnan(d->confidence);
 }
 
-float gentrack_det_confidence(float c)
-{
-    return c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
-}
-
-/* "a ranks below b": lower confidence, or equal confidence and later index,
- * so the kept set is deterministic. */
+/* "a ranks below b": a lower score, or an equal one and a later index, so
+ * the kept set is deterministic (scores, not the confidences they become:
+ * those tie at 1 for every score above the scale). */
 static int below(const gentrack_detection *in, uint32_t a, uint32_t b)
 {
-    float ca = gentrack_det_confidence(in[a].confidence), cb = gentrack_det_confidence(in[b].confidence);
+    const float ca = in[a].confidence, cb = in[b].confidence; /* not NaN: usable */
     return ca < cb || (ca == cb && a > b);
 }
 
@@ -128,7 +126,7 @@ static uint32_t most_confident(const gentrack_detection *in, uint32_t n, uint32_
     return kept;
 }
 
-void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, uint32_t *heap,
+void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, float scale, uint32_t *heap,
                           uint32_t *rejected, uint32_t *dropped)
 {
     uint32_t i, kept;
@@ -141,7 +139,7 @@ void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32
     for (i = 0; i < kept; i++) {
         const gentrack_detection *s = &in[heap[i]];
         d->box[i] = gentrack_box_from_tlwh(s->x, s->y, s->w, s->h);
-        d->conf[i] = gentrack_det_confidence(s->confidence);
+        d->conf[i] = gentrack_scores_confidence(s->confidence, scale);
         d->cls[i] = s->class_id;
         d->src[i] = heap[i];
         d->track[i] = -1;

@@ -14,6 +14,7 @@ gentrack_sources = files(
   'prng.c',
   'pso.c',
   'sample.c',
+  'scores.c',
   'snapshot.c',
   'sort.c',
   'status.c',

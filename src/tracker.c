@@ -14,6 +14,7 @@
 #include "switches.h"
 #include "pso.h"
 #include "sample.h"
+#include "scores.h"
 #include "update.h"
 
 /* GENTRACK_MEM_SIZE_BOUND (gentrack.h) spells the layout below out with
@@ -83,6 +84,7 @@ enum layout_count {
     N_D, N_DA, N_DCL, N_TD, N_MAXTD,                                 /* per detection */
     N_S, N_TS, N_SW, N_TSA, N_MAXTSD, N_CHUNK, N_SWARM_FLAG,         /* particles */
     N_K, N_KA, N_KAKA, N_WS, N_GROUP_EVENTS, N_EVENTS,               /* association, events */
+    N_SCORE,                                                         /* the score scale's state */
     N_COUNTS
 };
 
@@ -145,6 +147,7 @@ static const layout_item items_before_grid[] = {
     ALL(dets.cap, E_CONST_U32, N_D), ALL(dets.box, E_BOX, N_D), ALL(dets.conf, E_F32, N_D),
     ALL(dets.cls, E_I32, N_D), ALL(dets.src, E_U32, N_D), ALL(dets.track, E_I32, N_D),
     ITEM(dets.desc, E_F32, N_DA, C_DESC), ALL(dets.has_desc, E_U8, N_D), ALL(det_heap, E_U32, N_D),
+    ALL(score_state, E_F32, N_SCORE),
     /* association */
     ALL(assoc.K, E_CONST_U32, N_KA), ITEM(assoc.uf, E_U32, N_TD, C_GLOBAL), ITEM(assoc.next, E_U32, N_TD, C_GLOBAL),
     ITEM(assoc.head, E_U32, N_TD, C_GLOBAL), ALL(assoc.rows, E_U32, N_KA), ALL(assoc.cols, E_U32, N_KA),
@@ -225,6 +228,7 @@ static size_t count_of(const layout_dims *d, uint32_t count)
     case N_KA: return d->KA;
     case N_KAKA: return d->KA * d->KA;
     case N_WS: return d->ws;
+    case N_SCORE: return GENTRACK_SCORE_STATE;
     default: return d->global ? 0u : 3u * T; /* N_GROUP_EVENTS */
     }
 }
@@ -367,6 +371,7 @@ static void tracker_clear_state(gentrack_tracker *trk)
     trk->last_clock_ms = 0;
     trk->has_clock = 0;
     trk->steps = 1.0f;
+    memset(trk->score_state, 0, GENTRACK_SCORE_STATE * sizeof(float));
 }
 
 gentrack_status gentrack_init(gentrack_tracker **out, const gentrack_config *cfg, void *mem, size_t size)
@@ -475,7 +480,7 @@ gentrack_status gentrack_check(const gentrack_tracker *trk)
         return GENTRACK_ERR_CORRUPT;
     /* the other counts within their capacities */
     if (trk->clusters.n > trk->clusters.cap || trk->groups.n_prev > trk->tracks.cap ||
-        trk->grid.n_labels > trk->grid.label_cap)
+        trk->grid.n_labels > trk->grid.label_cap || !gentrack_scores_state_ok(trk->score_state))
         return GENTRACK_ERR_CORRUPT;
     return GENTRACK_OK;
 }
@@ -889,8 +894,12 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     ctr.detections_in = n_dets;
     gentrack_stopwatch_start(&sw, trk->clock, trk->clock_user, out->stage_ticks);
     trk->steps = step_frames(trk, f, &ctr);
-    gentrack_dets_ingest(&trk->dets, dets, n_dets, trk->det_heap, &ctr.detections_rejected,
-                         &ctr.detections_dropped);
+    /* the detector's scores as confidences (scores.h): the scale of this
+     * step, then this frame's scores move the running one */
+    gentrack_scores_start(cfg, trk->score_state, dets, n_dets);
+    gentrack_dets_ingest(&trk->dets, dets, n_dets, gentrack_scores_scale(cfg, trk->score_state), trk->det_heap,
+                         &ctr.detections_rejected, &ctr.detections_dropped);
+    gentrack_scores_update(cfg, trk->score_state, dets, n_dets);
     det_app = detection_descriptors(trk, descriptors, &ctr, &failed);
     /* eq.3's f_s needs the callback for the particles */
     pso_app = GENTRACK_HAS_APPEARANCE && trk->describe != NULL && cfg->descriptor_len > 0 && cfg->fitness_appearance_weight > 0.0f && !failed;
@@ -1022,7 +1031,9 @@ gentrack_status gentrack_add_track(gentrack_tracker *trk, const gentrack_detecti
         return GENTRACK_ERR_BAD_ARGUMENT;
     between_steps_ctx(trk, &uc, &ctr);
     b = gentrack_box_from_tlwh(box->x, box->y, box->w, box->h);
-    got = gentrack_update_start(&uc, &b, gentrack_det_confidence(box->confidence), box->class_id);
+    got = gentrack_update_start(&uc, &b,
+                                gentrack_scores_confidence(box->confidence, gentrack_scores_scale(&trk->cfg, trk->score_state)),
+                                box->class_id);
     if (got == 0)
         return GENTRACK_ERR_FULL;
     if (id)

@@ -44,6 +44,7 @@ struct gentrack_tracker {
     gentrack_group_event *out_group_events; /* group_event_cap (cluster modes) */
     uint32_t group_event_cap;
     uint32_t *det_heap;         /* max_detections: top-confidence selection */
+    float *score_state;         /* GENTRACK_SCORE_STATE: the auto score scale (scores.h) */
     uint8_t *remove;            /* max_targets */
     gentrack_rect *boxes;       /* max_targets * particles boxes for the callback (A > 0) */
     gentrack_track *out_tracks; /* max_targets */

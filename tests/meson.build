@@ -24,6 +24,7 @@ unit_tests = {
   'appearance' : files('test_appearance.c'),
   'camera' : files('test_camera.c'),
   'egomotion' : files('test_egomotion.c'),
+  'scores' : files('test_scores.c'),
   'groups' : files('test_groups.c'),
   'snapshot' : files('test_snapshot.c', 'scene.c'),
 }

@@ -125,6 +125,12 @@ static void tb_open(tbox *tb, const gentrack_config *cfg)
 {
     memset(tb, 0, sizeof(*tb));
     tb->cfg = *cfg;
+    /* the scenes' scores are probabilities, some out of range to test the
+     * clamp: with the auto scale (score_scale 0) the first of those would
+     * start a running quantile, which test_scores.c tests on its own */
+    if (tb->cfg.score_scale == 0.0f)
+        tb->cfg.score_scale = 1.0f;
+    cfg = &tb->cfg;
     tb->size = gentrack_mem_size(cfg);
     assert_true(tb->size > 0);
     /* zeroed: whole-arena comparisons read only defined bytes */
@@ -185,7 +191,8 @@ static int ranked_cmp(const void *a, const void *b)
 }
 
 /* kept[i] = 1 for the detections the tracker must keep: valid ones, the
- * max_detections highest (clamped) confidences. Returns how many. */
+ * max_detections highest scores (the scores rank, not the confidences they
+ * clamp to). Returns how many. */
 static uint32_t expected_kept(const tbox *tb, const gentrack_detection *dets, uint32_t n, uint8_t *kept,
                               uint32_t *n_valid)
 {
@@ -195,7 +202,7 @@ static uint32_t expected_kept(const tbox *tb, const gentrack_detection *dets, ui
     for (i = 0; i < n; i++) {
         kept[i] = 0;
         if (det_valid(&dets[i])) {
-            r[nv].conf = clamp01(dets[i].confidence);
+            r[nv].conf = dets[i].confidence;
             r[nv].idx = i;
             nv++;
         }
@@ -1089,16 +1096,29 @@ static void test_max_detections(void **state)
     assert_int_equal(res.counters.detections_dropped, 4);
     tb_close(&tb);
 
-    /* equal (clamped) confidences: the earlier input ranks higher
-     * (detections.c), so the kept set is the first eight */
+    /* equal scores: the earlier input ranks higher (detections.c), so the
+     * kept set is the first eight; scores that clamp to the same
+     * confidence still rank by score (1.5 above 1.0) */
     tb_open(&tb, &cfg);
     for (i = 0; i < 12; i++)
-        d[i].confidence = i % 2 ? 1.0f : 1.5f;
+        d[i].confidence = 1.0f;
     tb_step(&tb, d, 12, 1, &res);
     assert_int_equal(res.counters.detections_dropped, 4);
     assert_int_equal(res.n_tracks, 8);
     for (t = 0; t < res.n_tracks; t++)
         assert_int_equal(res.tracks[t].det_index, (int32_t)t);
+    tb_close(&tb);
+    tb_open(&tb, &cfg);
+    for (i = 0; i < 12; i++)
+        d[i].confidence = i % 2 ? 1.0f : 1.5f;
+    tb_step(&tb, d, 12, 1, &res);
+    assert_int_equal(res.n_tracks, 8);
+    {
+        /* the six 1.5s and the first two 1.0s, born in input order */
+        static const int32_t kept_idx[8] = {0, 1, 2, 3, 4, 6, 8, 10};
+        for (t = 0; t < res.n_tracks; t++)
+            assert_int_equal(res.tracks[t].det_index, kept_idx[t]);
+    }
     tb_close(&tb);
 
     /* a scene with more people than max_detections, every frame */

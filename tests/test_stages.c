@@ -2413,7 +2413,7 @@ static void test_dets_reject_and_clamp(void **state)
     in[11] = mkdet(0, 0, 1, 1, -INFINITY, 12);         /* kept, conf 0 */
     in[12] = mkdet(1, 2, 3, NAN, 0.9f, 13);            /* rejected */
     in[13] = mkdet(1, 2, 3, 4, 0.25f, 14);             /* kept */
-    gentrack_dets_ingest(&f->d, in, 14, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 14, 1.0f, f->heap, &rej, &drop);
     assert_int_equal(rej, 8);
     assert_int_equal(drop, 0);
     assert_int_equal(f->d.n, 6);
@@ -2433,7 +2433,7 @@ static void test_dets_reject_and_clamp(void **state)
     assert_box_eq(f->d.box[0], box(25, 40, 30, 40));
     assert_box_eq(f->d.box[3], box(-4, -4, 2, 4));
     /* nothing in: nothing out */
-    gentrack_dets_ingest(&f->d, in, 0, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 0, 1.0f, f->heap, &rej, &drop);
     assert_int_equal(f->d.n, 0);
     assert_int_equal(rej, 0);
     assert_int_equal(drop, 0);
@@ -2450,7 +2450,7 @@ static void test_dets_cap_selection(void **state)
     for (k = 0; k < 10; k++)
         in[k] = mkdet((float)k * 10.0f, 0, 4, 8, conf[k], (int32_t)k);
     f->d.cap = 4;
-    gentrack_dets_ingest(&f->d, in, 10, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 10, 1.0f, f->heap, &rej, &drop);
     /* usable: 9; kept 0.95@8, 0.9@1, 0.9@5, then 0.5 tie -> index 0 */
     assert_int_equal(rej, 1);
     assert_int_equal(drop, 5);
@@ -2462,27 +2462,37 @@ static void test_dets_cap_selection(void **state)
     assert_feq(f->d.box[3].u, 82.0f);
     assert_int_equal(f->d.cls[2], 5);
 
-    /* clamped confidences tie: 1.0, 1.5, 2.0 all rank as 1 -> lowest indices */
+    /* the scores rank, not the confidences they clamp to (1.0, 1.5 and 2.0
+     * all become 1): the two highest scores stay, in input order */
     in[0] = mkdet(0, 0, 4, 8, 1.0f, 0);
     in[1] = mkdet(10, 0, 4, 8, 1.5f, 1);
     in[2] = mkdet(20, 0, 4, 8, 2.0f, 2);
     in[3] = mkdet(30, 0, 4, 8, -1.0f, 3);
     in[4] = mkdet(40, 0, 4, 8, 0.0f, 4);
     f->d.cap = 2;
-    gentrack_dets_ingest(&f->d, in, 5, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 5, 1.0f, f->heap, &rej, &drop);
     assert_int_equal(f->d.n, 2);
     assert_int_equal(drop, 3);
-    assert_int_equal(f->d.src[0], 0);
-    assert_int_equal(f->d.src[1], 1);
+    assert_int_equal(f->d.src[0], 1);
+    assert_int_equal(f->d.src[1], 2);
+    assert_feq(f->d.conf[0], 1.0f);
+    assert_feq(f->d.conf[1], 1.0f);
     f->d.cap = 4;
-    gentrack_dets_ingest(&f->d, in, 5, f->heap, &rej, &drop);
-    /* -1 and 0 both clamp to 0: index 3 wins */
-    assert_int_equal(f->d.src[3], 3);
+    gentrack_dets_ingest(&f->d, in, 5, 1.0f, f->heap, &rej, &drop);
+    /* -1 and 0 both clamp to 0, but 0 is the higher score: index 3 goes */
+    assert_int_equal(f->d.src[3], 4);
     assert_feq(f->d.conf[3], 0.0f);
+    /* a scale: scores of 2 and 3 against 4 are confidences 0.5 and 0.75 */
+    in[0] = mkdet(0, 0, 4, 8, 2.0f, 0);
+    in[1] = mkdet(10, 0, 4, 8, 3.0f, 1);
+    f->d.cap = 5;
+    gentrack_dets_ingest(&f->d, in, 2, 4.0f, f->heap, &rej, &drop);
+    assert_feq(f->d.conf[0], 0.5f);
+    assert_feq(f->d.conf[1], 0.75f);
 
     /* exactly at capacity: nothing dropped */
     f->d.cap = 5;
-    gentrack_dets_ingest(&f->d, in, 5, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 5, 1.0f, f->heap, &rej, &drop);
     assert_int_equal(f->d.n, 5);
     assert_int_equal(drop, 0);
     for (k = 0; k < 5; k++)
@@ -2514,9 +2524,9 @@ static void test_dets_reference(void **state)
             cl[k] = c < 0 ? 0.0f : (c > 1 ? 1.0f : c);
             idx[nu++] = k;
         }
-        /* rank: confidence desc, index asc */
+        /* rank: score desc, index asc (the scores, not their clamped confidences) */
         for (a = 1; a < nu; a++)
-            for (b = a; b > 0 && (cl[idx[b - 1]] < cl[idx[b]]); b--) {
+            for (b = a; b > 0 && (in[idx[b - 1]].confidence < in[idx[b]].confidence); b--) {
                 const uint32_t t = idx[b];
                 idx[b] = idx[b - 1];
                 idx[b - 1] = t;
@@ -2530,7 +2540,7 @@ static void test_dets_reference(void **state)
                 idx[b - 1] = t;
             }
         f->d.cap = cap;
-        gentrack_dets_ingest(&f->d, in, n, f->heap, &rej, &drop);
+        gentrack_dets_ingest(&f->d, in, n, 1.0f, f->heap, &rej, &drop);
         assert_int_equal(rej, n - nu);
         assert_int_equal(drop, nu - want_n);
         assert_int_equal(f->d.n, want_n);

@@ -106,7 +106,9 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, size_gate, "eq.12 valid pair only if the heights differ by at most this ratio (0: off)"),
     GTK_FIELD(F32, min_match_iou, "a track matched last frame pairs only with detections overlapping its prediction by this IoU (0: off)"),
     // lifecycle
-    GTK_FIELD(F32, birth_confidence, "unmatched detections below this do not start tracks"),
+    GTK_FIELD(F32, birth_confidence, "unmatched detections below this confidence do not start tracks"),
+    GTK_FIELD(F32, score_scale, "confidence = clamp(score / score_scale, 0, 1); 0: auto (probabilities as they are, other scales by their running score_quantile)"),
+    GTK_FIELD(F32, score_quantile, "score_scale 0: the quantile of a non-probability detector's scores that counts as certain, (0,1]"),
     GTK_FIELD(F32, report_penalty, "weak tracks are reported while penalty < this (0: never)"),
     // appearance where identity is decided (beyond the paper)
     GTK_FIELD(F32, appearance_weight, "lambda_a: weight of the appearance distance in the matching cost"),

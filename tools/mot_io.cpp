@@ -418,7 +418,8 @@ DetFile read_detections(const std::string &path, const SeqInfo &seq)
                          outside.first());
     if (conf_range.count)
         bodies.push_back("kept " + plural(conf_range.count, "box", "boxes") + " with confidence outside [0,1]" +
-                         conf_range.first() + "; the tracker clamps confidence to [0,1]");
+                         conf_range.first() + ": scores on the detector's own scale, which the tracker reads by "
+                         "score_scale (0, the default: relative to their running score_quantile)");
     if (order_line)
         bodies.push_back("frames are not in increasing order (first at line " + std::to_string(order_line) +
                          ": frame " + std::to_string(order_frame) + " after frame " + std::to_string(order_prev) +

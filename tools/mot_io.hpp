@@ -100,7 +100,7 @@ struct DetFile {
  *   box entirely outside the image: x + w <= 0,    warning, row skipped
  *     y + h <= 0, x >= width or y >= height
  *   box partly outside the image                   kept (the library clips)
- *   conf outside [0, 1]                            kept (the library clamps), warning
+ *   conf outside [0, 1]                            kept (the library reads it by score_scale), warning
  *   frames not in increasing order                 rows stably sorted, warning
  *   no usable row at all (or an empty file)        fatal  "path: no detections ..."
  *   missing or unreadable file                     fatal  "path: ..."

@@ -149,7 +149,8 @@ typedef enum gentrack_status {
     GENTRACK_ERR_UNSUPPORTED = 42,     /* the library was built without the feature this call or
                                           configuration needs (see gentrack_features()) */
     GENTRACK_ERR_CFG_CAMERA_ESTIMATE = 43, /* camera_estimate unknown, or camera_search not in (0, 10] */
-    GENTRACK_STATUS_COUNT_ = 44         /* not a status: number of codes */
+    GENTRACK_ERR_CFG_SCORES = 44,       /* score_scale not in [0, 1e6] or score_quantile not in (0, 1] */
+    GENTRACK_STATUS_COUNT_ = 45         /* not a status: number of codes */
 } gentrack_status;
 
 /* A short English sentence for a status; never NULL (unknown codes get a
@@ -335,7 +336,13 @@ typedef struct gentrack_config {
                                    tracks are not held to it; 0: the paper's mask, eq.12 alone), [0, 1] */
 
     /* lifecycle */
-    float birth_confidence;     /* unmatched detections below this do not start tracks, [0, 1] */
+    float birth_confidence;     /* unmatched detections below this confidence do not start tracks, [0, 1] */
+    float score_scale;          /* how a detection's score becomes its confidence: clamp(score / scale, 0, 1),
+                                   scale = score_scale, the score that counts as certain; 0 (the default):
+                                   1 while every score seen lies in [0, 1] (probabilities), else a running
+                                   score_quantile of the scores (docs/parameters.md), [0, 1e6] */
+    float score_quantile;       /* score_scale 0: the quantile of a non-probability detector's scores that
+                                   counts as certain, (0, 1] */
     float report_penalty;       /* weak tracks are also reported while penalty < this (report_coast_s),
                                    [0, 1] */
 
@@ -445,6 +452,7 @@ GENTRACK_API size_t gentrack_mem_size(const gentrack_config *cfg);
      + ((A) ? 2u * GENTRACK_SZ_OBJ_(4u * (size_t)(T) * (S) * (A))                                            \
               + GENTRACK_SZ_OBJ_(16u * GENTRACK_SZ_MAX_((size_t)(T) * (S), D)) : 0u)                         \
      + GENTRACK_SZ_OBJ_(16u * (size_t)(D)) + 6u * GENTRACK_SZ_OBJ_(4u * (size_t)(D)) + GENTRACK_SZ_OBJ_(D)    \
+     + GENTRACK_SZ_OBJ_(8u)                                                                                  \
      + ((A) ? GENTRACK_SZ_OBJ_(4u * (size_t)(D) * (A)) : 0u)                                                 \
      + 6u * GENTRACK_SZ_OBJ_(4u * (size_t)(K)) + GENTRACK_SZ_OBJ_(4u * (size_t)(K) * (K))                    \
      + GENTRACK_SZ_OBJ_(28u * (size_t)(K))                                                                   \
@@ -524,7 +532,8 @@ GENTRACK_API GENTRACK_NODISCARD gentrack_status gentrack_get_diagnostics(const g
 /* One detection, MOTChallenge style: top-left x, y and size in pixels. */
 typedef struct gentrack_detection {
     float x, y, w, h;
-    float confidence;           /* in [0, 1]; values outside are clamped */
+    float confidence;           /* the detector's score: a probability in [0, 1], or on the detector's own
+                                   scale (see score_scale); the tracker's confidence is clamped to [0, 1] */
     int32_t class_id;           /* carried to the track; a track matches only its own class unless
                                    match_across_classes is set */
 } gentrack_detection;

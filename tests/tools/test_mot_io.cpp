@@ -510,8 +510,9 @@ void test_det_confidence_range(void **state)
     assert_true(d.rows[1].det.confidence == 1.5f && d.rows[2].det.confidence == -0.25f);
     assert_int_equal(d.warnings.size(), 1);
     EXPECT_STR(d.warnings[0],
-               p + ": kept 3 boxes with confidence outside [0,1] (first at line 2); the tracker clamps confidence "
-                   "to [0,1]");
+               p + ": kept 3 boxes with confidence outside [0,1] (first at line 2): scores on the detector's own "
+                   "scale, which the tracker reads by score_scale (0, the default: relative to their running "
+                   "score_quantile)");
 }
 
 void test_det_sorting(void **state)
