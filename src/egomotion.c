@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "geometry.h"
+#include "sort.h"
 /* The model x' = s x + tx, y' = s y + ty in coordinates relative to the
  * image centre (so the sums of squares stay far inside float precision). */
 typedef struct ego_model {
@@ -18,6 +19,10 @@ typedef struct ego_ctx {
     float steps;
     float cx, cy;   /* image centre; coordinates below are relative to it */
     int moving_only; /* only tracks matched twice or more (with a velocity) take part */
+    const uint32_t *order; /* the detections that take part, by centre x (key, image coordinates) */
+    const float *key;
+    uint32_t n_order;
+    float max_w;    /* the widest of them */
 } ego_ctx;
 
 /* A box as its four edges, x0 < x1 and y0 < y1, and which of them are
@@ -193,10 +198,74 @@ static void ego_mode(const float *bins, float R, float *gx, float *gy)
  * by the detection's confidence; every track adds its share of m's robust
  * loss. With bins (the first pass, m no motion), every pair within R also
  * votes (step 1). */
+/* The detections that take part (confidence at least
+ * GENTRACK_EGO_MIN_CONFIDENCE) in order[], sorted by their centre's x in
+ * key[] (both scratch of the detections' count), so a pass visits only
+ * those near each track. */
+static void ego_sort_detections(ego_ctx *c, uint32_t *order, float *key)
+{
+    uint32_t k, n = 0;
+    c->max_w = 0.0f;
+    for (k = 0; k < c->d->n; k++) {
+        if (!(c->d->conf[k] >= GENTRACK_EGO_MIN_CONFIDENCE))
+            continue;
+        order[n++] = k;
+        key[k] = c->d->box[k].u;
+        if (c->d->box[k].w > c->max_w)
+            c->max_w = c->d->box[k].w;
+    }
+    gentrack_sort_by_key(order, n, key);
+    c->order = order;
+    c->key = key;
+    c->n_order = n;
+}
+
+/* The first place in the sorted detections whose centre x is at least x. */
+static uint32_t ego_first_at(const ego_ctx *c, float x)
+{
+    uint32_t lo = 0, hi = c->n_order;
+    while (lo < hi) {
+        const uint32_t mid = lo + (hi - lo) / 2u;
+        if (c->key[c->order[mid]] < x)
+            lo = mid + 1u;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Whether half the n tracks that take part have a detection of their class
+ * whose centre lies within GENTRACK_EGO_MIN_SHIFT of their height of where
+ * they are, along both axes: then there is no motion to estimate (a camera
+ * that moved that far would have taken them away from theirs). The cheap
+ * test of a still frame, before anything is sorted; it stops at half. */
+static int ego_mostly_still(const ego_ctx *c, uint32_t n)
+{
+    uint32_t t, k, close = 0;
+    for (t = 0; t < c->tr->n && 2u * close < n; t++) {
+        ego_edges p;
+        float lim, pu, pv;
+        if (!ego_track(c, t, &p))
+            continue;
+        lim = GENTRACK_EGO_MIN_SHIFT * (p.e[3] - p.e[1]);
+        pu = 0.5f * (p.e[0] + p.e[2]) + c->cx;
+        pv = 0.5f * (p.e[1] + p.e[3]) + c->cy;
+        for (k = 0; k < c->d->n; k++) {
+            if (fabsf(c->d->box[k].u - pu) <= lim && fabsf(c->d->box[k].v - pv) <= lim &&
+                c->d->conf[k] >= GENTRACK_EGO_MIN_CONFIDENCE &&
+                (c->cfg->match_across_classes || c->tr->cls[t] == c->d->cls[k])) {
+                close++;
+                break;
+            }
+        }
+    }
+    return 2u * close >= n;
+}
+
 static void ego_pass(const ego_ctx *c, const ego_model *m, float tol, float frac, float *bins, float R,
                      ego_sums *z)
 {
-    uint32_t t, k;
+    uint32_t t, k, i;
     memset(z, 0, sizeof(*z));
     for (t = 0; t < c->tr->n; t++) {
         ego_edges p, q;
@@ -210,8 +279,11 @@ static void ego_pass(const ego_ctx *c, const ego_model *m, float tol, float frac
         win = bins ? R : lim;
         pu = m->s * 0.5f * (p.e[0] + p.e[2]) + m->tx;
         pv = m->s * 0.5f * (p.e[1] + p.e[3]) + m->ty;
-        for (k = 0; k < c->d->n; k++) {
+        /* the detections whose centre x can be within win + their width */
+        for (i = ego_first_at(c, pu + c->cx - win - c->max_w);
+             i < c->n_order && c->key[c->order[i]] <= pu + c->cx + win + c->max_w; i++) {
             float dx, dy, dd;
+            k = c->order[i];
             if (!(fabsf(c->d->box[k].u - c->cx - pu) <= win + c->d->box[k].w) ||
                 !(fabsf(c->d->box[k].v - c->cy - pv) <= win + c->d->box[k].h))
                 continue;
@@ -312,7 +384,8 @@ static int ego_moves_enough(const ego_sums *z, const ego_model *m, float min_shi
 }
 
 void gentrack_egomotion_estimate(const gentrack_config *cfg, const gentrack_tracks *tr, const gentrack_dets *d,
-                                 float steps, float *scratch, gentrack_camera_report *rep)
+                                 float steps, float *scratch, uint32_t *order, float *key,
+                                 gentrack_camera_report *rep)
 {
     ego_ctx c;
     ego_model m;
@@ -348,16 +421,18 @@ void gentrack_egomotion_estimate(const gentrack_config *cfg, const gentrack_trac
     R = n > 0 ? cfg->camera_search * hsum / (float)n : 0.0f;
     if (n < GENTRACK_EGO_MIN_PAIRS || d->n == 0 || !(R > 0.0f) || !isfinite(R))
         return;
-    /* step 1 (with the loss of no motion: a step whose tracks all lie near a
-     * detection where they are has nothing to estimate), then step 2 twice */
+    /* a still step ends here (ego_mostly_still); else the robust loss of no
+     * motion, step 1, then step 2 twice */
+    if (ego_mostly_still(&c, n))
+        return;
+    ego_sort_detections(&c, order, key);
     m.s = 1.0f;
     m.tx = 0.0f;
     m.ty = 0.0f;
-    memset(scratch, 0, (size_t)GENTRACK_EGO_BINS * GENTRACK_EGO_BINS * sizeof(float));
-    ego_pass(&c, &m, 0.0f, GENTRACK_EGO_TOLERANCE, scratch, R, &z);
+    ego_pass(&c, &m, 0.0f, GENTRACK_EGO_TOLERANCE, NULL, R, &z);
     still = z.loss;
-    if (still <= (float)n * GENTRACK_EGO_MIN_SHIFT * GENTRACK_EGO_MIN_SHIFT)
-        return;
+    memset(scratch, 0, (size_t)GENTRACK_EGO_BINS * GENTRACK_EGO_BINS * sizeof(float));
+    ego_pass(&c, &m, R, 0.0f, scratch, R, &z);
     ego_mode(scratch, R, &m.tx, &m.ty);
     ego_pass(&c, &m, 3.0f * R / (float)GENTRACK_EGO_BINS, 0.0f, NULL, R, &z);
     if (!ego_fit(&z, 0, &m))

@@ -39,6 +39,9 @@
 #define GENTRACK_EGO_BINS 11u
 /* Tracks unmatched for longer take no part (nominal frames). */
 #define GENTRACK_EGO_MAX_LOST 2.0f
+/* Detections less confident take no part (the junk boxes a detector gives
+ * down to 0.01 say nothing about the camera, and cost time). */
+#define GENTRACK_EGO_MIN_CONFIDENCE 0.1f
 /* Boxes within this many pixels of the image's edge take no part. */
 #define GENTRACK_EGO_EDGE 2.0f
 /* Fewest agreeing track-detection pairs for an estimate to be applied. */
@@ -64,8 +67,11 @@
  * rep: motion (an affine x' = s x + tx, y' = s y + ty, or kind NONE when
  * the estimate is not applied), source (GENTRACK_CAMERA_FROM_BOXES or
  * _FROM_NONE), the tracks that took part, the pairs that agree and their
- * residual. scratch holds GENTRACK_EGO_BINS^2 floats. Reads only. */
+ * residual. scratch holds GENTRACK_EGO_BINS^2 floats, order and key d->n
+ * entries each (detection scratch: overwritten). Reads the tracks and
+ * detections only. */
 void gentrack_egomotion_estimate(const gentrack_config *cfg, const gentrack_tracks *tr, const gentrack_dets *d,
-                                 float steps, float *scratch, gentrack_camera_report *rep);
+                                 float steps, float *scratch, uint32_t *order, float *key,
+                                 gentrack_camera_report *rep);
 
 #endif

@@ -29,18 +29,20 @@ void gentrack_scores_start(const gentrack_config *cfg, float *state, const gentr
     int beyond = 0;
     if (!auto_scale(cfg) || state[1] != 0.0f)
         return;
+    for (i = 0; i < n; i++) /* probabilities, the usual case, need no box test */
+        if (!(in[i].confidence >= 0.0f && in[i].confidence <= 1.0f) && gentrack_det_usable(&in[i]))
+            beyond = 1;
+    if (!beyond)
+        return;
     for (i = 0; i < n; i++) {
         const float s = in[i].confidence;
         if (!gentrack_det_usable(&in[i]))
             continue;
-        beyond |= s < 0.0f || s > 1.0f;
         if (s > 0.0f && s <= GENTRACK_SCORE_REF_MAX) {
             sum += s;
             pos++;
         }
     }
-    if (!beyond)
-        return;
     ref = pos > 0 ? sum / (float)pos : 1.0f;
     state[0] = ref < GENTRACK_SCORE_REF_MIN ? GENTRACK_SCORE_REF_MIN : (ref > GENTRACK_SCORE_REF_MAX ? GENTRACK_SCORE_REF_MAX : ref);
     state[1] = 1.0f;

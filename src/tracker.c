@@ -575,8 +575,10 @@ static void save_particle_descriptors(gentrack_tracker *trk)
 
 /* The camera motion of this step, applied to every track: the caller's, or,
  * when it gives none and camera_estimate is on, the estimate from the
- * tracks and this frame's detections (egomotion.h; the particles' chunk
- * scratch holds its vote, which no other stage uses yet). */
+ * tracks and this frame's detections (egomotion.h). Its scratch is what no
+ * stage uses yet: the particles' chunk holds its vote, the intake's heap
+ * and the mask radii (computed again by the association) its detection
+ * order. */
 static void move_with_camera(gentrack_tracker *trk, const gentrack_camera_motion *given, gentrack_counters *ctr,
                              gentrack_camera_report *rep)
 {
@@ -586,7 +588,8 @@ static void move_with_camera(gentrack_tracker *trk, const gentrack_camera_motion
         rep->motion = *given;
         rep->source = GENTRACK_CAMERA_FROM_CALLER;
     } else if (GENTRACK_HAS_CAMERA_ESTIMATE && trk->cfg.camera_estimate != GENTRACK_CAMERA_ESTIMATE_OFF) {
-        gentrack_egomotion_estimate(&trk->cfg, &trk->tracks, &trk->dets, trk->steps, trk->particles.chunk, rep);
+        gentrack_egomotion_estimate(&trk->cfg, &trk->tracks, &trk->dets, trk->steps, trk->particles.chunk,
+                                    trk->det_heap, trk->assoc.det_r, rep);
     } else {
         return;
     }

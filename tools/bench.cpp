@@ -60,8 +60,10 @@ uint64_t now_ns(void *)
     return (uint64_t)std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
 }
 
-const char *kStageNames[GENTRACK_STAGE_COUNT] = {"ingest", "predict+neighbours", "sampling", "pso",
-                                                 "grid+labelling", "costs", "assignment", "update"};
+const char *const kStageNames[] = {"ingest", "camera", "predict+neighbours", "sampling", "pso",
+                                   "grid+labelling", "costs", "assignment", "update"};
+static_assert(sizeof kStageNames / sizeof kStageNames[0] == GENTRACK_STAGE_COUNT,
+              "a name for every gentrack_stage, in order");
 
 // A user-space instruction counter of this thread (perf_event_open), or -1.
 struct InstructionCounter {
