@@ -164,5 +164,30 @@ else
     show "$tmp/noseq.err"
 fi
 
+# 4. --dev-set: the groups under a data folder, each with its own protocol and
+# COMBINED; a group whose folders are missing is left out and named. Here a
+# data folder holding only KITTI-17 (the shortest MOT15 sequence).
+mkdir -p "$tmp/dev/mot15" "$tmp/empty"
+ln -s "$(CDPATH= cd -- "$DATA/mot15/KITTI-17" && pwd)" "$tmp/dev/mot15/KITTI-17"
+run dev --dev-set "$tmp/dev" --trackers gentrack --seeds 1 --demo "$DEMO" --json "$tmp/dev.json"
+if [ "$rc" -eq 0 ] && grep -q '^==== MOT15: whole sequences' "$tmp/dev.out" && ! grep -q '^==== MOT17' "$tmp/dev.out" \
+        && grep -q 'mot17/MOT17-02: no such sequence folder; left out' "$tmp/dev.err" \
+        && grep -q 'mot15/Venice-2: no such sequence folder; left out' "$tmp/dev.err" \
+        && [ -f "$tmp/dev-MOT15.json" ] && [ ! -f "$tmp/dev-MOT17.json" ] \
+        && python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d['rules']['benchmark'] == 'MOT15' and d['protocol']['mode'] == 'full' and [q['name'] for q in d['sequences']] == ['KITTI-17'] else 1)" "$tmp/dev-MOT15.json"; then
+    ok "--dev-set: the MOT15 group alone (whole sequence, MOT15 rules), the missing folders named"
+else
+    bad "--dev-set: exit $rc"
+    show "$tmp/dev.err"
+    show "$tmp/dev.out"
+fi
+run devempty --dev-set "$tmp/empty" --trackers gentrack --demo "$DEMO"
+[ "$rc" -eq 1 ] && grep -q "none of the development set" "$tmp/devempty.err" \
+    && ok "--dev-set on a folder without the set: exit 1" || { bad "--dev-set on an empty folder: exit $rc"; show "$tmp/devempty.err"; }
+run devseq --dev-set "$tmp/dev" --seq "$SEQ" --demo "$DEMO"
+run devhalf --dev-set "$tmp/dev" --val-half --demo "$DEMO"
+[ "$rc" -eq 2 ] && grep -q "drop --val-half" "$tmp/devhalf.err" && grep -q "not both" "$tmp/devseq.err" \
+    && ok "--dev-set with --seq or --val-half: usage errors" || { bad "--dev-set usage errors"; show "$tmp/devseq.err"; }
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
