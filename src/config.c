@@ -46,6 +46,7 @@ void gentrack_config_default(gentrack_config *cfg)
     /* a build without the estimate refuses it on */
     cfg->camera_estimate = GENTRACK_HAS_CAMERA_ESTIMATE ? GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE : GENTRACK_CAMERA_ESTIMATE_OFF;
     cfg->camera_search = 1.0f;
+    cfg->camera_min_shift = 0.05f;
 
     cfg->box_noise = 0.05f;
     cfg->velocity_noise = 0.02f;
@@ -91,6 +92,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->birth_confidence = 0.8f;
     cfg->score_scale = 0.0f; /* auto: probabilities as they are, other scales by their running quantile */
     cfg->score_quantile = 0.75f;
+    cfg->score_floor = 0.3f;
     cfg->report_penalty = 0.0f;
 
     cfg->appearance_weight = 0.2f;
@@ -183,6 +185,7 @@ static const cfg_rule rules[] = {
     RANGE(MOTION_MODEL, filter_gain_v, B_0, B_1),
     ENUM(CAMERA_ESTIMATE, camera_estimate, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE),
     RANGE(CAMERA_ESTIMATE, camera_search, B_0 | OPEN_LO, B_10),
+    RANGE(CAMERA_ESTIMATE, camera_min_shift, B_0, B_1),
     /* eq.1 */
     RANGE(SAMPLING, box_noise, B_0, B_10),
     RANGE(SAMPLING, velocity_noise, B_0, B_10),
@@ -222,6 +225,7 @@ static const cfg_rule rules[] = {
     RANGE(LIFECYCLE, report_coast_s, B_0 | HI_FIELD, F(max_coast_s)),
     RANGE(SCORES, score_scale, B_0, B_1E6),
     RANGE(SCORES, score_quantile, B_0 | OPEN_LO, B_1),
+    RANGE(SCORES, score_floor, B_0, B_1),
     RANGE(APPEARANCE, appearance_weight, B_0, B_1),
     RANGE(APPEARANCE, appearance_distance, B_0 | OPEN_LO, B_2),
     RANGE(APPEARANCE, appearance_rate, B_0 | OPEN_LO, B_1),
@@ -315,6 +319,8 @@ gentrack_status gentrack_config_validate(const gentrack_config *cfg)
     for (i = 0; i < sizeof rules / sizeof rules[0]; i++)
         if (!rule_holds(cfg, &rules[i]))
             return (gentrack_status)(rules[i].kind_code & RULE_CODE);
+    if (cfg->score_floor == 1.0f) /* the rule above admits [0, 1]: 1 would make every score certain */
+        return GENTRACK_ERR_CFG_SCORES;
     if (cfg->n_entrances > GENTRACK_MAX_ENTRANCES)
         return GENTRACK_ERR_CFG_ENTRANCES;
     for (i = 0; i < cfg->n_entrances; i++) {

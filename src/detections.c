@@ -126,8 +126,8 @@ static uint32_t most_confident(const gentrack_detection *in, uint32_t n, uint32_
     return kept;
 }
 
-void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, float scale, uint32_t *heap,
-                          uint32_t *rejected, uint32_t *dropped)
+void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32_t n, const gentrack_score_map *map,
+                          uint32_t *heap, uint32_t *rejected, uint32_t *dropped)
 {
     uint32_t i, kept;
 
@@ -139,7 +139,7 @@ void gentrack_dets_ingest(gentrack_dets *d, const gentrack_detection *in, uint32
     for (i = 0; i < kept; i++) {
         const gentrack_detection *s = &in[heap[i]];
         d->box[i] = gentrack_box_from_tlwh(s->x, s->y, s->w, s->h);
-        d->conf[i] = gentrack_scores_confidence(s->confidence, scale);
+        d->conf[i] = gentrack_scores_confidence(s->confidence, map);
         d->cls[i] = s->class_id;
         d->src[i] = heap[i];
         d->track[i] = -1;

@@ -235,7 +235,7 @@ static uint32_t ego_first_at(const ego_ctx *c, float x)
 }
 
 /* Whether half the n tracks that take part have a detection of their class
- * whose centre lies within GENTRACK_EGO_MIN_SHIFT of their height of where
+ * whose centre lies within camera_min_shift of their height of where
  * they are, along both axes: then there is no motion to estimate (a camera
  * that moved that far would have taken them away from theirs). The cheap
  * test of a still frame, before anything is sorted; it stops at half. */
@@ -247,7 +247,7 @@ static int ego_mostly_still(const ego_ctx *c, uint32_t n)
         float lim, pu, pv;
         if (!ego_track(c, t, &p))
             continue;
-        lim = GENTRACK_EGO_MIN_SHIFT * (p.e[3] - p.e[1]);
+        lim = c->cfg->camera_min_shift * (p.e[3] - p.e[1]);
         pu = 0.5f * (p.e[0] + p.e[2]) + c->cx;
         pv = 0.5f * (p.e[1] + p.e[3]) + c->cy;
         for (k = 0; k < c->d->n; k++) {
@@ -452,7 +452,8 @@ void gentrack_egomotion_estimate(const gentrack_config *cfg, const gentrack_trac
         return;
     if (!(m.s >= GENTRACK_EGO_SCALE_MIN) || !(m.s <= GENTRACK_EGO_SCALE_MAX))
         return;
-    if (!ego_moves_enough(&z, &m, (c.moving_only ? GENTRACK_EGO_MIN_SHIFT : GENTRACK_EGO_MIN_SHIFT_NEW) * hsum / (float)n))
+    if (!ego_moves_enough(&z, &m, (c.moving_only || cfg->camera_min_shift > GENTRACK_EGO_MIN_SHIFT_NEW ? cfg->camera_min_shift
+                                                                                  : GENTRACK_EGO_MIN_SHIFT_NEW) * hsum / (float)n))
         return;
     /* back to image coordinates: x' - cx = s (x - cx) + tx */
     rep->motion.kind = GENTRACK_CAMERA_AFFINE;

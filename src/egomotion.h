@@ -55,9 +55,8 @@
  * no motion by at least this (and the scale is kept when it divides what the
  * shift alone leaves by as much). */
 #define GENTRACK_EGO_GAIN 1.0f
-/* ... and moves the tracks by at least this, in their mean box heights. */
-#define GENTRACK_EGO_MIN_SHIFT 0.05f
-/* ... or by at least this where it rests on tracks without a velocity yet
+/* ... and moves the tracks by at least camera_min_shift mean box heights,
+ * or by at least this where it rests on tracks without a velocity yet
  * (a shift association cannot bridge: people walking do not move that far
  * in a frame). */
 #define GENTRACK_EGO_MIN_SHIFT_NEW 0.15f

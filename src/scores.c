@@ -9,16 +9,25 @@ static int auto_scale(const gentrack_config *cfg)
     return !(cfg->score_scale > 0.0f);
 }
 
-float gentrack_scores_scale(const gentrack_config *cfg, const float *state)
+gentrack_score_map gentrack_scores_map(const gentrack_config *cfg, const float *state)
 {
-    if (!auto_scale(cfg))
-        return cfg->score_scale;
-    return state[1] != 0.0f && state[0] > 0.0f ? state[0] : 1.0f;
+    gentrack_score_map m;
+    m.scale = 1.0f;
+    m.floor = 0.0f;
+    if (!auto_scale(cfg)) {
+        m.scale = cfg->score_scale;
+    } else if (state[1] != 0.0f && state[0] > 0.0f) {
+        m.scale = state[0];
+        m.floor = cfg->score_floor;
+    }
+    return m;
 }
 
-float gentrack_scores_confidence(float score, float scale)
+float gentrack_scores_confidence(float score, const gentrack_score_map *m)
 {
-    const float c = score / scale; /* scale >= GENTRACK_SCORE_REF_MIN; +-inf scores stay +-inf */
+    /* scale >= GENTRACK_SCORE_REF_MIN; +-inf scores stay +-inf; floor 0 and
+     * scale 1 give the score itself, bit for bit */
+    const float c = m->floor + (1.0f - m->floor) * (score / m->scale);
     return c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
 }
 

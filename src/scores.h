@@ -5,14 +5,15 @@
  * own scale (ACF's, about -1 to 100, a network's logits) is divided by a
  * scale first:
  *
- *   confidence = clamp(score / scale, 0, 1)
+ *   confidence = clamp(floor + (1 - floor) score / scale, 0, 1)
  *
  * scale is cfg->score_scale when it is positive (the score that counts as
- * certain); with score_scale 0 (auto, the default) it is 1 while every score
- * the tracker has seen lies in [0, 1], and from the first one outside, a
- * running cfg->score_quantile q of the scores: a detector's score relative
- * to its own usual ones, so that multiplying every score by a constant
- * changes nothing. The running quantile starts from the mean of the positive
+ * certain), floor 0; with score_scale 0 (auto, the default) scale is 1 and
+ * floor 0 while every score the tracker has seen lies in [0, 1], and from
+ * the first one outside, scale is a running cfg->score_quantile q of the
+ * scores and floor cfg->score_floor: a detector's score relative to its own
+ * usual ones, so that multiplying every score by a constant changes nothing,
+ * a score of 0 (such a detector's usual threshold) reading as score_floor. The running quantile starts from the mean of the positive
  * scores of that first frame and moves by a factor 1 + GENTRACK_SCORE_RATE q
  * for each score above it, 1 - GENTRACK_SCORE_RATE (1 - q) for each at most
  * it (a stochastic approximation: it settles where a fraction q lies below),
@@ -32,13 +33,16 @@
  * [1] 1 once a score outside [0, 1] was seen, else 0. */
 #define GENTRACK_SCORE_STATE 2u
 
-/* The scale of this step before its scores update it (0 for the caller's
- * boxes of gentrack_add_track is never returned: at least
- * GENTRACK_SCORE_REF_MIN). Constant time. */
-float gentrack_scores_scale(const gentrack_config *cfg, const float *state);
+/* How this step reads scores, before its scores update the state: scale (at
+ * least GENTRACK_SCORE_REF_MIN) and floor. Constant time. */
+typedef struct gentrack_score_map {
+    float scale, floor;
+} gentrack_score_map;
 
-/* A score as a confidence under scale. */
-float gentrack_scores_confidence(float score, float scale);
+gentrack_score_map gentrack_scores_map(const gentrack_config *cfg, const float *state);
+
+/* A score as a confidence under map m. */
+float gentrack_scores_confidence(float score, const gentrack_score_map *m);
 
 /* Starts the auto scale at the first frame with a score outside [0, 1] (so
  * that frame is scaled too). Linear in n. */

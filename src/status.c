@@ -108,9 +108,9 @@ const char *gentrack_strerror(gentrack_status status)
                "association or the ids, which a live tracker cannot";
     case GENTRACK_ERR_UNSUPPORTED:
         return "the library was built without the feature this needs (see gentrack_features())";
-    case GENTRACK_ERR_CFG_SCORES: return "config: score_scale must be 0 (auto) or in (0, 1e6], score_quantile in (0, 1]";
+    case GENTRACK_ERR_CFG_SCORES: return "config: score_scale must be 0 (auto) or in (0, 1e6], score_quantile in (0, 1], score_floor in [0, 1)";
     case GENTRACK_ERR_CFG_CAMERA_ESTIMATE:
-        return "config: camera_estimate must be a gentrack_camera_estimate_mode and camera_search in (0, 10]";
+        return "config: camera_estimate must be a gentrack_camera_estimate_mode, camera_search in (0, 10], camera_min_shift in [0, 1]";
     case GENTRACK_STATUS_COUNT_: break;
     }
     return "unknown gentrack status code";

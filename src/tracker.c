@@ -869,6 +869,7 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     gentrack_counters ctr;
     gentrack_update_ctx uc;
     gentrack_stopwatch sw;
+    gentrack_score_map score_map;
     gentrack_status st;
     uint32_t n_clusters = 0, n_dets, frame;
     int det_app, pso_app, failed;
@@ -900,8 +901,9 @@ gentrack_status gentrack_step_frame(gentrack_tracker *trk, const gentrack_frame 
     /* the detector's scores as confidences (scores.h): the scale of this
      * step, then this frame's scores move the running one */
     gentrack_scores_start(cfg, trk->score_state, dets, n_dets);
-    gentrack_dets_ingest(&trk->dets, dets, n_dets, gentrack_scores_scale(cfg, trk->score_state), trk->det_heap,
-                         &ctr.detections_rejected, &ctr.detections_dropped);
+    score_map = gentrack_scores_map(cfg, trk->score_state);
+    gentrack_dets_ingest(&trk->dets, dets, n_dets, &score_map, trk->det_heap, &ctr.detections_rejected,
+                         &ctr.detections_dropped);
     gentrack_scores_update(cfg, trk->score_state, dets, n_dets);
     det_app = detection_descriptors(trk, descriptors, &ctr, &failed);
     /* eq.3's f_s needs the callback for the particles */
@@ -1022,6 +1024,7 @@ gentrack_status gentrack_add_track(gentrack_tracker *trk, const gentrack_detecti
 {
     gentrack_update_ctx uc;
     gentrack_counters ctr;
+    gentrack_score_map map;
     gentrack_box b;
     uint32_t got;
     if (id)
@@ -1034,9 +1037,8 @@ gentrack_status gentrack_add_track(gentrack_tracker *trk, const gentrack_detecti
         return GENTRACK_ERR_BAD_ARGUMENT;
     between_steps_ctx(trk, &uc, &ctr);
     b = gentrack_box_from_tlwh(box->x, box->y, box->w, box->h);
-    got = gentrack_update_start(&uc, &b,
-                                gentrack_scores_confidence(box->confidence, gentrack_scores_scale(&trk->cfg, trk->score_state)),
-                                box->class_id);
+    map = gentrack_scores_map(&trk->cfg, trk->score_state);
+    got = gentrack_update_start(&uc, &b, gentrack_scores_confidence(box->confidence, &map), box->class_id);
     if (got == 0)
         return GENTRACK_ERR_FULL;
     if (id)

@@ -46,12 +46,16 @@ typedef struct run_stats {
     uint32_t matched;        /* person-frames matched by a confirmed track */
 } run_stats;
 
+/* camera_min_shift of the scenes' trackers (test_settings changes it) */
+static float min_shift = 0.05f;
+
 static gentrack_config ego_config(uint32_t estimate)
 {
     gentrack_config c = t_config(32, 64, 640, 480);
     c.frame_rate = 15.0f;
     c.seed = 11;
     c.camera_estimate = estimate;
+    c.camera_min_shift = min_shift;
     return c;
 }
 
@@ -250,6 +254,34 @@ static void test_crowd_walking_one_way(void **state)
     assert_int_equal(on.ids, 10u);
 }
 
+/* camera_search and camera_min_shift out of range are refused; with a
+ * large camera_min_shift the 20 px pan (a fifth of a height) is never
+ * estimated. */
+static void test_settings(void **state)
+{
+    gentrack_config c = ego_config(GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE);
+    run_stats on;
+    scene s;
+    (void)state;
+    c.camera_min_shift = -0.01f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
+    c.camera_min_shift = 1.5f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
+    c.camera_min_shift = 0.05f;
+    c.camera_search = 0.0f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
+    c.camera_search = 11.0f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
+    c.camera_estimate = 2;
+    c.camera_search = 1.0f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
+    still_people(&s, 1.0f, 600u);
+    min_shift = 0.5f;
+    run_scene(&s, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE, pan_view, 20.0f, 6u, 60, &on);
+    min_shift = 0.05f;
+    assert_int_equal(on.estimated, 0);
+}
+
 /* A motion the caller gives is applied as given and reported as such; with
  * it, nothing is estimated. */
 static void test_given_motion_reported(void **state)
@@ -330,6 +362,7 @@ int main(void)
         cmocka_unit_test_teardown(test_pan_back_and_forth, teardown),
         cmocka_unit_test_teardown(test_zoom, teardown),
         cmocka_unit_test_teardown(test_crowd_walking_one_way, teardown),
+        cmocka_unit_test_teardown(test_settings, teardown),
         cmocka_unit_test_teardown(test_given_motion_reported, teardown),
         cmocka_unit_test_teardown(test_estimate_is_the_pan, teardown),
     };

@@ -136,6 +136,7 @@ static void test_running_quantile_settles(void **state)
     gentrack_tracker *trk;
     uint64_t rng = 5;
     cfg.birth_confidence = 0.3f; /* the probe (about 0.5) starts a track */
+    cfg.score_floor = 0.0f;      /* the quantile alone */
     uint32_t f, t;
     float seen = -1.0f;
     (void)state;
@@ -191,6 +192,33 @@ static void test_fixed_scale(void **state)
     t_free(mem);
 }
 
+/* Scores on their own scale: a score of 0 reads as score_floor, the running
+ * quantile as 1, in between linearly. The first such frame starts the
+ * quantile at the mean of its positive scores, 20 here. */
+static void test_floor(void **state)
+{
+    static const float scores[] = {10.0f, 30.0f, 0.0f, -10.0f, 20.0f};
+    static const float want[] = {0.65f, 1.0f, 0.3f, 0.0f, 1.0f};
+    gentrack_config cfg = score_config(0.0f);
+    const size_t need = gentrack_mem_size(&cfg);
+    uint8_t *mem = t_alloc(need, 1);
+    gentrack_tracker *trk;
+    gentrack_detection d[5];
+    gentrack_result r;
+    uint32_t k, t;
+    (void)state;
+    cfg.birth_confidence = 0.0f;
+    assert_near(cfg.score_floor, 0.3f, 0.0);
+    assert_int_equal(gentrack_init(&trk, &cfg, mem, need), GENTRACK_OK);
+    for (k = 0; k < 5; k++)
+        d[k] = (gentrack_detection){20.0f + 120.0f * (float)k, 100.0f, 40.0f, 100.0f, scores[k], 0};
+    assert_int_equal(gentrack_step(trk, d, 5, 1, &r), GENTRACK_OK);
+    assert_int_equal(r.n_tracks, 5);
+    for (t = 0; t < r.n_tracks; t++)
+        assert_near(r.tracks[t].confidence, want[r.tracks[t].det_index], 1e-6);
+    t_free(mem);
+}
+
 /* Out-of-range settings are refused with their code. */
 static void test_bad_settings(void **state)
 {
@@ -213,6 +241,14 @@ static void test_bad_settings(void **state)
         assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_SCORES);
     }
     c.score_quantile = 1.0f; /* (0, 1]: 1 follows the highest scores */
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    c.score_floor = 1.0f; /* [0, 1): 1 would make every score certain */
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_SCORES);
+    c.score_floor = -0.01f;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_SCORES);
+    c.score_floor = NAN;
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_SCORES);
+    c.score_floor = 0.0f;
     assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
     assert_non_null(strstr(gentrack_strerror(GENTRACK_ERR_CFG_SCORES), "score_scale"));
 }
@@ -268,6 +304,7 @@ int main(void)
         cmocka_unit_test_teardown(test_scale_does_not_decide, teardown),
         cmocka_unit_test_teardown(test_running_quantile_settles, teardown),
         cmocka_unit_test_teardown(test_fixed_scale, teardown),
+        cmocka_unit_test_teardown(test_floor, teardown),
         cmocka_unit_test_teardown(test_bad_settings, teardown),
         cmocka_unit_test_teardown(test_state_saved_reset_checked, teardown),
     };

@@ -2394,6 +2394,9 @@ static gentrack_detection mkdet(float x, float y, float w, float h, float conf, 
     return d;
 }
 
+/* Scores as they are (probabilities) and scores on a scale of 4. */
+static const gentrack_score_map as_is = {1.0f, 0.0f}, by4 = {4.0f, 0.0f};
+
 static void test_dets_reject_and_clamp(void **state)
 {
     fixture *f = *state;
@@ -2413,7 +2416,7 @@ static void test_dets_reject_and_clamp(void **state)
     in[11] = mkdet(0, 0, 1, 1, -INFINITY, 12);         /* kept, conf 0 */
     in[12] = mkdet(1, 2, 3, NAN, 0.9f, 13);            /* rejected */
     in[13] = mkdet(1, 2, 3, 4, 0.25f, 14);             /* kept */
-    gentrack_dets_ingest(&f->d, in, 14, 1.0f, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 14, &as_is, f->heap, &rej, &drop);
     assert_int_equal(rej, 8);
     assert_int_equal(drop, 0);
     assert_int_equal(f->d.n, 6);
@@ -2433,7 +2436,7 @@ static void test_dets_reject_and_clamp(void **state)
     assert_box_eq(f->d.box[0], box(25, 40, 30, 40));
     assert_box_eq(f->d.box[3], box(-4, -4, 2, 4));
     /* nothing in: nothing out */
-    gentrack_dets_ingest(&f->d, in, 0, 1.0f, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 0, &as_is, f->heap, &rej, &drop);
     assert_int_equal(f->d.n, 0);
     assert_int_equal(rej, 0);
     assert_int_equal(drop, 0);
@@ -2450,7 +2453,7 @@ static void test_dets_cap_selection(void **state)
     for (k = 0; k < 10; k++)
         in[k] = mkdet((float)k * 10.0f, 0, 4, 8, conf[k], (int32_t)k);
     f->d.cap = 4;
-    gentrack_dets_ingest(&f->d, in, 10, 1.0f, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 10, &as_is, f->heap, &rej, &drop);
     /* usable: 9; kept 0.95@8, 0.9@1, 0.9@5, then 0.5 tie -> index 0 */
     assert_int_equal(rej, 1);
     assert_int_equal(drop, 5);
@@ -2470,7 +2473,7 @@ static void test_dets_cap_selection(void **state)
     in[3] = mkdet(30, 0, 4, 8, -1.0f, 3);
     in[4] = mkdet(40, 0, 4, 8, 0.0f, 4);
     f->d.cap = 2;
-    gentrack_dets_ingest(&f->d, in, 5, 1.0f, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 5, &as_is, f->heap, &rej, &drop);
     assert_int_equal(f->d.n, 2);
     assert_int_equal(drop, 3);
     assert_int_equal(f->d.src[0], 1);
@@ -2478,7 +2481,7 @@ static void test_dets_cap_selection(void **state)
     assert_feq(f->d.conf[0], 1.0f);
     assert_feq(f->d.conf[1], 1.0f);
     f->d.cap = 4;
-    gentrack_dets_ingest(&f->d, in, 5, 1.0f, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 5, &as_is, f->heap, &rej, &drop);
     /* -1 and 0 both clamp to 0, but 0 is the higher score: index 3 goes */
     assert_int_equal(f->d.src[3], 4);
     assert_feq(f->d.conf[3], 0.0f);
@@ -2486,13 +2489,13 @@ static void test_dets_cap_selection(void **state)
     in[0] = mkdet(0, 0, 4, 8, 2.0f, 0);
     in[1] = mkdet(10, 0, 4, 8, 3.0f, 1);
     f->d.cap = 5;
-    gentrack_dets_ingest(&f->d, in, 2, 4.0f, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 2, &by4, f->heap, &rej, &drop);
     assert_feq(f->d.conf[0], 0.5f);
     assert_feq(f->d.conf[1], 0.75f);
 
     /* exactly at capacity: nothing dropped */
     f->d.cap = 5;
-    gentrack_dets_ingest(&f->d, in, 5, 1.0f, f->heap, &rej, &drop);
+    gentrack_dets_ingest(&f->d, in, 5, &as_is, f->heap, &rej, &drop);
     assert_int_equal(f->d.n, 5);
     assert_int_equal(drop, 0);
     for (k = 0; k < 5; k++)
@@ -2540,7 +2543,7 @@ static void test_dets_reference(void **state)
                 idx[b - 1] = t;
             }
         f->d.cap = cap;
-        gentrack_dets_ingest(&f->d, in, n, 1.0f, f->heap, &rej, &drop);
+        gentrack_dets_ingest(&f->d, in, n, &as_is, f->heap, &rej, &drop);
         assert_int_equal(rej, n - nu);
         assert_int_equal(drop, nu - want_n);
         assert_int_equal(f->d.n, want_n);

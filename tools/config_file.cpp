@@ -64,6 +64,7 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, filter_gain_v, "velocity filter beta: share the centre velocity takes, [0,1]"),
     GTK_FIELD(U32, camera_estimate, "camera motion from the boxes when none is given: 0 off, 1 shift and scale"),
     GTK_FIELD(F32, camera_search, "largest camera shift per step the estimate looks for, in mean box heights, (0,10]"),
+    GTK_FIELD(F32, camera_min_shift, "an estimate is applied when it moves the tracks by at least this, mean box heights, [0,1]"),
     // eq.1: random motion model
     GTK_FIELD(F32, box_noise, "epsilon_X (eq.1): gain of the random box perturbation, [0,10]"),
     GTK_FIELD(F32, velocity_noise, "epsilon_V (eq.1): gain of the random velocity perturbation, [0,10]"),
@@ -109,6 +110,7 @@ constexpr ConfigField kFields[] = {
     GTK_FIELD(F32, birth_confidence, "unmatched detections below this confidence do not start tracks"),
     GTK_FIELD(F32, score_scale, "confidence = clamp(score / score_scale, 0, 1); 0: auto (probabilities as they are, other scales by their running score_quantile)"),
     GTK_FIELD(F32, score_quantile, "score_scale 0: the quantile of a non-probability detector's scores that counts as certain, (0,1]"),
+    GTK_FIELD(F32, score_floor, "score_scale 0, scores not probabilities: the confidence of a score of 0, [0,1)"),
     GTK_FIELD(F32, report_penalty, "weak tracks are reported while penalty < this (0: never)"),
     // appearance where identity is decided (beyond the paper)
     GTK_FIELD(F32, appearance_weight, "lambda_a: weight of the appearance distance in the matching cost"),

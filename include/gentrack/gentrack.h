@@ -148,8 +148,10 @@ typedef enum gentrack_status {
                                           or the id lattice */
     GENTRACK_ERR_UNSUPPORTED = 42,     /* the library was built without the feature this call or
                                           configuration needs (see gentrack_features()) */
-    GENTRACK_ERR_CFG_CAMERA_ESTIMATE = 43, /* camera_estimate unknown, or camera_search not in (0, 10] */
-    GENTRACK_ERR_CFG_SCORES = 44,       /* score_scale not in [0, 1e6] or score_quantile not in (0, 1] */
+    GENTRACK_ERR_CFG_CAMERA_ESTIMATE = 43, /* camera_estimate unknown, camera_search not in (0, 10] or
+                                          camera_min_shift not in [0, 1] */
+    GENTRACK_ERR_CFG_SCORES = 44,       /* score_scale not in [0, 1e6], score_quantile not in (0, 1] or
+                                          score_floor not in [0, 1) */
     GENTRACK_STATUS_COUNT_ = 45         /* not a status: number of codes */
 } gentrack_status;
 
@@ -272,6 +274,8 @@ typedef struct gentrack_config {
                                    the default where the build has it) or not (_OFF) */
     float camera_search;        /* the largest camera shift per step the estimate looks for, in mean box
                                    heights of the tracks, (0, 10] */
+    float camera_min_shift;     /* an estimate is applied only when it moves the tracks by at least this
+                                   (root mean square over their box edges), in mean box heights, [0, 1] */
 
     /* eq.1: random motion model */
     float box_noise;            /* epsilon_X: gain of the random box perturbation U_X, [0, 10] */
@@ -343,6 +347,9 @@ typedef struct gentrack_config {
                                    score_quantile of the scores (docs/parameters.md), [0, 1e6] */
     float score_quantile;       /* score_scale 0: the quantile of a non-probability detector's scores that
                                    counts as certain, (0, 1] */
+    float score_floor;          /* score_scale 0, scores not probabilities: the confidence of a score of 0;
+                                   the running score_quantile reads as 1, a score in between linearly,
+                                   [0, 1) */
     float report_penalty;       /* weak tracks are also reported while penalty < this (report_coast_s),
                                    [0, 1] */
 

@@ -111,7 +111,7 @@ void test_table(void **state)
 {
     (void)state;
     const auto &fields = gtk::config_fields();
-    assert_int_equal(fields.size(), 24 + 52 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
+    assert_int_equal(fields.size(), 24 + 54 + 4 + 1 + 1); /* u32, f32, entrances, n_entrances, seed */
     std::set<std::string> names;
     std::vector<int> covered(sizeof(gentrack_config), 0);
     for (const gtk::ConfigField &f : fields) {
