@@ -37,11 +37,11 @@ void gentrack_config_default(gentrack_config *cfg)
     /* time and motion: defaults in seconds, so they hold at any frame rate
      * (docs/parameters.md says which depart from the paper and why) */
     cfg->frame_rate = 30.0f;
-    cfg->max_coast_s = 1.0f;
+    cfg->max_coast_s = 1.5f;
     cfg->report_coast_s = 0.17f;
     cfg->velocity_model = GENTRACK_VELOCITY_FILTER;
     cfg->coast_model = GENTRACK_COAST_VELOCITY;
-    cfg->filter_gain_x = 0.5f;
+    cfg->filter_gain_x = 0.6f;
     cfg->filter_gain_v = 0.1f;
     /* a build without the estimate refuses it on */
     cfg->camera_estimate = GENTRACK_HAS_CAMERA_ESTIMATE ? GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE : GENTRACK_CAMERA_ESTIMATE_OFF;
@@ -55,7 +55,7 @@ void gentrack_config_default(gentrack_config *cfg)
     cfg->box_noise_bound = 1.0f;
     cfg->velocity_noise_bound = 1.0f;
     cfg->max_speed = 7.5f; /* V^max: 0.25 box per frame at 30 fps */
-    cfg->coast_spread = 9.0f;
+    cfg->coast_spread = 15.0f;
 
     cfg->fitness_history_weight = 0.5f;
     cfg->fitness_personal_weight = 0.3f;

@@ -37,6 +37,7 @@ static gentrack_config base_config(void)
     c.image_height = 480;
     c.solver_capacity = 16;
     c.descriptor_len = A;
+    c.max_coast_s = 1.0f; /* the gaps below are counted against a 1 s coast limit (30 frames) */
     return c;
 }
 

@@ -169,7 +169,7 @@ static void test_time_and_motion(void **state)
     EXPECT(max_coast_s, 3601.0f, GENTRACK_ERR_CFG_MAX_COAST);
     EXPECT(max_coast_s, INFINITY, GENTRACK_ERR_CFG_MAX_COAST);
     EXPECT(report_coast_s, -0.1f, GENTRACK_ERR_CFG_LIFECYCLE);
-    EXPECT(report_coast_s, 1.5f, GENTRACK_ERR_CFG_LIFECYCLE); /* > max_coast_s 1 */
+    EXPECT(report_coast_s, 2.0f, GENTRACK_ERR_CFG_LIFECYCLE); /* > max_coast_s 1.5 */
     EXPECT(report_coast_s, NAN, GENTRACK_ERR_CFG_LIFECYCLE);
     EXPECT(velocity_model, 2, GENTRACK_ERR_CFG_MOTION_MODEL);
     EXPECT(coast_model, 2, GENTRACK_ERR_CFG_MOTION_MODEL);
