@@ -74,19 +74,27 @@ static void ego_edges_of(const ego_ctx *c, const gentrack_box *b, ego_edges *out
     out->in[3] = out->e[3] < c->cy - GENTRACK_EGO_EDGE;
 }
 
-/* Track t's box carried by its velocity over the step, as edges; 0 when the
- * track takes no part. */
-static int ego_track(const ego_ctx *c, uint32_t t, ego_edges *p)
+/* Track t's box carried by its velocity over the step (image coordinates);
+ * 0 when the track takes no part. */
+static int ego_prediction(const ego_ctx *c, uint32_t t, gentrack_box *b)
 {
     const float *v = &c->tr->vel[4 * t];
-    gentrack_box b;
     if (!ego_takes_part(c->tr, t, c->moving_only))
         return 0;
-    b = c->tr->box[t];
-    b.u += v[0] * c->steps;
-    b.v += v[1] * c->steps;
-    b.w = b.w + v[2] * c->steps < 1.0f ? 1.0f : b.w + v[2] * c->steps;
-    b.h = b.h + v[3] * c->steps < 1.0f ? 1.0f : b.h + v[3] * c->steps;
+    *b = c->tr->box[t];
+    b->u += v[0] * c->steps;
+    b->v += v[1] * c->steps;
+    b->w = b->w + v[2] * c->steps < 1.0f ? 1.0f : b->w + v[2] * c->steps;
+    b->h = b->h + v[3] * c->steps < 1.0f ? 1.0f : b->h + v[3] * c->steps;
+    return 1;
+}
+
+/* The same as edges. */
+static int ego_track(const ego_ctx *c, uint32_t t, ego_edges *p)
+{
+    gentrack_box b;
+    if (!ego_prediction(c, t, &b))
+        return 0;
     ego_edges_of(c, &b, p);
     return 1;
 }
@@ -243,15 +251,13 @@ static int ego_mostly_still(const ego_ctx *c, uint32_t n)
 {
     uint32_t t, k, close = 0;
     for (t = 0; t < c->tr->n && 2u * close < n; t++) {
-        ego_edges p;
-        float lim, pu, pv;
-        if (!ego_track(c, t, &p))
+        gentrack_box p;
+        float lim;
+        if (!ego_prediction(c, t, &p))
             continue;
-        lim = c->cfg->camera_min_shift * (p.e[3] - p.e[1]);
-        pu = 0.5f * (p.e[0] + p.e[2]) + c->cx;
-        pv = 0.5f * (p.e[1] + p.e[3]) + c->cy;
+        lim = c->cfg->camera_min_shift * p.h;
         for (k = 0; k < c->d->n; k++) {
-            if (fabsf(c->d->box[k].u - pu) <= lim && fabsf(c->d->box[k].v - pv) <= lim &&
+            if (fabsf(c->d->box[k].u - p.u) <= lim && fabsf(c->d->box[k].v - p.v) <= lim &&
                 c->d->conf[k] >= GENTRACK_EGO_MIN_CONFIDENCE &&
                 (c->cfg->match_across_classes || c->tr->cls[t] == c->d->cls[k])) {
                 close++;
@@ -409,9 +415,9 @@ void gentrack_egomotion_estimate(const gentrack_config *cfg, const gentrack_trac
         hsum = 0.0f;
         n = 0;
         for (t = 0; t < tr->n; t++) {
-            ego_edges p;
-            if (ego_track(&c, t, &p)) {
-                hsum += p.e[3] - p.e[1];
+            gentrack_box p;
+            if (ego_prediction(&c, t, &p)) {
+                hsum += p.h;
                 n++;
             }
         }
