@@ -99,18 +99,22 @@ static int ego_track(const ego_ctx *c, uint32_t t, ego_edges *p)
     return 1;
 }
 
-/* The pair of track t (edges p) and detection k (edges q) may be one person:
- * the class (unless match_across_classes), the heights (size_gate, after the
- * model's scale s) and an edge along each axis inside the image in both. */
-static int ego_pair_of(const ego_ctx *c, uint32_t t, uint32_t k, const ego_edges *p, const ego_edges *q, float s,
-                       ego_pair *out)
+/* Track t (edges p) and detection k may be one person: the class (unless
+ * match_across_classes) and the heights (size_gate, after the model's scale
+ * s). Tested before the detection's edges are computed. */
+static int ego_may_pair(const ego_ctx *c, uint32_t t, uint32_t k, const ego_edges *p, float s)
 {
     const float g = c->cfg->size_gate, h = c->d->box[k].h, ph = s * (p->e[3] - p->e[1]);
-    uint32_t i;
     if (!c->cfg->match_across_classes && c->tr->cls[t] != c->d->cls[k])
         return 0;
-    if (g > 0.0f && !(h <= g * ph && ph <= g * h))
-        return 0;
+    return !(g > 0.0f) || (h <= g * ph && ph <= g * h);
+}
+
+/* The pair of track edges p and detection edges q: the edges inside the
+ * image in both; it takes part with one such edge along each axis. */
+static int ego_pair_of(const ego_edges *p, const ego_edges *q, ego_pair *out)
+{
+    uint32_t i;
     out->p = p;
     out->q = q;
     for (i = 0; i < 4; i++)
@@ -200,12 +204,6 @@ static void ego_mode(const float *bins, float R, float *gx, float *gy)
     *gy = -R + (float)(by + 1u) * 2.0f * R / (float)B;
 }
 
-/* One pass over the tracks that take part and the detections near where
- * model m puts them: each track takes its nearest detection within tol
- * pixels plus frac of its height, and the pair goes into the sums, weighted
- * by the detection's confidence; every track adds its share of m's robust
- * loss. With bins (the first pass, m no motion), every pair within R also
- * votes (step 1). */
 /* The detections that take part (confidence at least
  * GENTRACK_EGO_MIN_CONFIDENCE) in order[], sorted by their centre's x in
  * key[] (both scratch of the detections' count), so a pass visits only
@@ -246,15 +244,18 @@ static uint32_t ego_first_at(const ego_ctx *c, float x)
  * whose centre lies within camera_min_shift of their height of where
  * they are, along both axes: then there is no motion to estimate (a camera
  * that moved that far would have taken them away from theirs). The cheap
- * test of a still frame, before anything is sorted; it stops at half. */
+ * test of a still frame, before anything is sorted; it stops as soon as the
+ * answer is known. */
 static int ego_mostly_still(const ego_ctx *c, uint32_t n)
 {
-    uint32_t t, k, close = 0;
-    for (t = 0; t < c->tr->n && 2u * close < n; t++) {
+    uint32_t t, k, close = 0, seen = 0;
+    /* half are close, or too few are left to make half: the answer is known */
+    for (t = 0; t < c->tr->n && 2u * close < n && 2u * (close + n - seen) >= n; t++) {
         gentrack_box p;
         float lim;
         if (!ego_prediction(c, t, &p))
             continue;
+        seen++;
         lim = c->cfg->camera_min_shift * p.h;
         for (k = 0; k < c->d->n; k++) {
             if (fabsf(c->d->box[k].u - p.u) <= lim && fabsf(c->d->box[k].v - p.v) <= lim &&
@@ -268,6 +269,29 @@ static int ego_mostly_still(const ego_ctx *c, uint32_t n)
     return 2u * close >= n;
 }
 
+/* Whether detection k's sorted key (its centre x) lies in the window a pass
+ * over a track predicted at pu (relative to the image centre) scans for
+ * win: the bounds of ego_pass's loop, for a window narrower than the loop's. */
+static int ego_in_window(const ego_ctx *c, uint32_t k, float pu, float win)
+{
+    const float key = c->key[k];
+    return !(key < pu + c->cx - win - c->max_w) && key <= pu + c->cx + win + c->max_w;
+}
+
+/* Whether detection k's centre can be within win of a track predicted at
+ * (pu, pv): along both axes within win plus the detection's own size. */
+static int ego_within(const ego_ctx *c, uint32_t k, float pu, float pv, float win)
+{
+    return fabsf(c->d->box[k].u - c->cx - pu) <= win + c->d->box[k].w &&
+           fabsf(c->d->box[k].v - c->cy - pv) <= win + c->d->box[k].h;
+}
+
+/* One pass over the tracks that take part and the detections near where
+ * model m puts them: each track takes its nearest detection within tol
+ * pixels plus frac of its height, and the pair goes into the sums, weighted
+ * by the detection's confidence; every track adds its share of m's robust
+ * loss. With bins (the first pass, m no motion), every pair within R also
+ * votes (step 1), in the same scan. */
 static void ego_pass(const ego_ctx *c, const ego_model *m, float tol, float frac, float *bins, float R,
                      ego_sums *z)
 {
@@ -282,26 +306,29 @@ static void ego_pass(const ego_ctx *c, const ego_model *m, float tol, float frac
             continue;
         h = m->s * (p.e[3] - p.e[1]);
         lim = tol + frac * h;
-        win = bins ? R : lim;
+        win = bins && R > lim ? R : lim;
         pu = m->s * 0.5f * (p.e[0] + p.e[2]) + m->tx;
         pv = m->s * 0.5f * (p.e[1] + p.e[3]) + m->ty;
         /* the detections whose centre x can be within win + their width */
         for (i = ego_first_at(c, pu + c->cx - win - c->max_w);
              i < c->n_order && c->key[c->order[i]] <= pu + c->cx + win + c->max_w; i++) {
             float dx, dy, dd;
+            int votes, near;
             k = c->order[i];
-            if (!(fabsf(c->d->box[k].u - c->cx - pu) <= win + c->d->box[k].w) ||
-                !(fabsf(c->d->box[k].v - c->cy - pv) <= win + c->d->box[k].h))
+            /* the loop's bounds are those of the wider window */
+            votes = bins && (win == R || ego_in_window(c, k, pu, R)) && ego_within(c, k, pu, pv, R);
+            near = (win == lim || ego_in_window(c, k, pu, lim)) && ego_within(c, k, pu, pv, lim);
+            if (!(votes || near) || !ego_may_pair(c, t, k, &p, m->s))
                 continue;
             ego_edges_of(c, &c->d->box[k], &q);
-            if (!ego_pair_of(c, t, k, &p, &q, m->s, &pr))
+            if (!ego_pair_of(&p, &q, &pr))
                 continue;
             dx = ego_residual(&pr, m, 0);
             dy = ego_residual(&pr, m, 1);
-            if (bins)
+            if (votes)
                 ego_vote(bins, R, dx, dy, c->d->conf[k]);
             dd = dx * dx + dy * dy;
-            if (dd <= lim * lim && dd < bd) {
+            if (near && dd <= lim * lim && dd < bd) {
                 bk = (int32_t)k;
                 bd = dd;
             }
@@ -311,7 +338,7 @@ static void ego_pass(const ego_ctx *c, const ego_model *m, float tol, float frac
             /* the pair again (its edges were the loop's) */
             const float w = c->d->conf[bk] > 0.0f ? c->d->conf[bk] : 0.0f;
             ego_edges_of(c, &c->d->box[bk], &q);
-            (void)ego_pair_of(c, t, (uint32_t)bk, &p, &q, m->s, &pr);
+            (void)ego_pair_of(&p, &q, &pr);
             ego_add(z, &pr, w);
             z->r2 += w * bd / (h * h);
             z->wr += w;
@@ -428,17 +455,16 @@ void gentrack_egomotion_estimate(const gentrack_config *cfg, const gentrack_trac
     if (n < GENTRACK_EGO_MIN_PAIRS || d->n == 0 || !(R > 0.0f) || !isfinite(R))
         return;
     /* a still step ends here (ego_mostly_still); else the robust loss of no
-     * motion, step 1, then step 2 twice */
+     * motion and the vote (step 1) in one pass, then step 2 twice */
     if (ego_mostly_still(&c, n))
         return;
     ego_sort_detections(&c, order, key);
     m.s = 1.0f;
     m.tx = 0.0f;
     m.ty = 0.0f;
-    ego_pass(&c, &m, 0.0f, GENTRACK_EGO_TOLERANCE, NULL, R, &z);
-    still = z.loss;
     memset(scratch, 0, (size_t)GENTRACK_EGO_BINS * GENTRACK_EGO_BINS * sizeof(float));
-    ego_pass(&c, &m, R, 0.0f, scratch, R, &z);
+    ego_pass(&c, &m, 0.0f, GENTRACK_EGO_TOLERANCE, scratch, R, &z);
+    still = z.loss;
     ego_mode(scratch, R, &m.tx, &m.ty);
     ego_pass(&c, &m, 3.0f * R / (float)GENTRACK_EGO_BINS, 0.0f, NULL, R, &z);
     if (!ego_fit(&z, 0, &m))

@@ -19,9 +19,16 @@
  *      x' = s x + tx, y' = s y + ty is fitted to those pairs by least squares
  *      on their box corners (so sizes as well as positions say the scale);
  *   3. decide: the fit is applied when at least GENTRACK_EGO_MIN_PAIRS pairs
- *      and at least half the tracks that took part agree with it and its
- *      scale is within [GENTRACK_EGO_SCALE_MIN, GENTRACK_EGO_SCALE_MAX];
- *      otherwise no motion is applied (a still camera's estimate).
+ *      agree with it, when it divides the tracks' truncated-quadratic loss
+ *      of no motion by n / (n - 2) over n tracks, when it moves them by at
+ *      least camera_min_shift mean box heights and when its scale is within
+ *      [GENTRACK_EGO_SCALE_MIN, GENTRACK_EGO_SCALE_MAX] (the scale kept only
+ *      where it earns its place); otherwise no motion is applied.
+ *
+ * Before all of it, a still-frame test: when half the tracks have a
+ * detection within camera_min_shift of their height of where they are,
+ * nothing moved that far and nothing more is done. The loss of no motion
+ * and the vote share one pass.
  *
  * Because the tracks are carried by their own velocity first, a crowd that
  * walks one way on a still camera agrees on no shift: only a change that

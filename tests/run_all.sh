@@ -245,10 +245,11 @@ if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     # it (a failure); the full library, with the whole 0.2 API, is reported
     # against it, and CODE_CEILING, a regression ceiling about 5% above its
     # size, fails the run (GENTRACK_ENFORCE_BUDGETS=1 makes CODE_BUDGET fail
-    # for the full library too).
+    # for the full library too). 0.3's camera estimate and score reading
+    # (about 4 KB) moved the ceiling from 40 to 43 KiB.
     STACK_BUDGET=${GENTRACK_STACK_BUDGET:-1024}
     CODE_BUDGET=${GENTRACK_CODE_BUDGET:-28672}
-    CODE_CEILING=${GENTRACK_CODE_CEILING:-40960}
+    CODE_CEILING=${GENTRACK_CODE_CEILING:-44032}
     enforce=${GENTRACK_ENFORCE_BUDGETS:-0}
     m7=$root/arm/examples/cortex-m7
     if command -v qemu-system-arm >/dev/null 2>&1; then
