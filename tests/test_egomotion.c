@@ -259,22 +259,25 @@ static void test_crowd_walking_one_way(void **state)
  * estimated. */
 static void test_settings(void **state)
 {
+    /* camera_min_shift, camera_search, camera_estimate: one out of range each */
+    static const struct {
+        float min_shift, search;
+        uint32_t mode;
+    } bad[] = {{-0.01f, 1.0f, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE}, {1.5f, 1.0f, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE},
+               {0.05f, 0.0f, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE}, {0.05f, 11.0f, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE},
+               {0.05f, 1.0f, 2u}};
     gentrack_config c = ego_config(GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE);
     run_stats on;
     scene s;
+    uint32_t i;
     (void)state;
-    c.camera_min_shift = -0.01f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
-    c.camera_min_shift = 1.5f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
-    c.camera_min_shift = 0.05f;
-    c.camera_search = 0.0f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
-    c.camera_search = 11.0f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
-    c.camera_estimate = 2;
-    c.camera_search = 1.0f;
-    assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
+    assert_int_equal(gentrack_config_validate(&c), GENTRACK_OK);
+    for (i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+        c.camera_min_shift = bad[i].min_shift;
+        c.camera_search = bad[i].search;
+        c.camera_estimate = bad[i].mode;
+        assert_int_equal(gentrack_config_validate(&c), GENTRACK_ERR_CFG_CAMERA_ESTIMATE);
+    }
     still_people(&s, 1.0f, 600u);
     min_shift = 0.5f;
     run_scene(&s, GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE, pan_view, 20.0f, 6u, 60, &on);
@@ -282,14 +285,23 @@ static void test_settings(void **state)
     assert_int_equal(on.estimated, 0);
 }
 
+/* A tracker with the estimate on, in *mem (the caller frees it). */
+static gentrack_tracker *estimating_tracker(uint8_t **mem)
+{
+    const gentrack_config cfg = ego_config(GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE);
+    const size_t need = gentrack_mem_size(&cfg);
+    gentrack_tracker *trk;
+    *mem = t_alloc(need, 1);
+    assert_int_equal(gentrack_init(&trk, &cfg, *mem, need), GENTRACK_OK);
+    return trk;
+}
+
 /* A motion the caller gives is applied as given and reported as such; with
  * it, nothing is estimated. */
 static void test_given_motion_reported(void **state)
 {
-    const gentrack_config cfg = ego_config(GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE);
-    const size_t need = gentrack_mem_size(&cfg);
-    uint8_t *mem = t_alloc(need, 1);
-    gentrack_tracker *trk;
+    uint8_t *mem;
+    gentrack_tracker *trk = estimating_tracker(&mem);
     gentrack_detection d[MAX_PEOPLE];
     gentrack_frame fr;
     gentrack_result r;
@@ -298,7 +310,6 @@ static void test_given_motion_reported(void **state)
     uint32_t f;
     (void)state;
     still_people(&s, 0.0f, 400u);
-    assert_int_equal(gentrack_init(&trk, &cfg, mem, need), GENTRACK_OK);
     for (f = 1; f <= 5; f++) {
         v = pan_view(f, 8.0f, 100u);
         gentrack_frame_init(&fr);
@@ -324,17 +335,14 @@ static void test_given_motion_reported(void **state)
 /* Exact boxes of a pure pan: the estimate is the pan, shift alone. */
 static void test_estimate_is_the_pan(void **state)
 {
-    const gentrack_config cfg = ego_config(GENTRACK_CAMERA_ESTIMATE_SHIFT_SCALE);
-    const size_t need = gentrack_mem_size(&cfg);
-    uint8_t *mem = t_alloc(need, 1);
-    gentrack_tracker *trk;
+    uint8_t *mem;
+    gentrack_tracker *trk = estimating_tracker(&mem);
     gentrack_detection d[MAX_PEOPLE];
     gentrack_result r;
     scene s;
     uint32_t f, seen = 0;
     (void)state;
     still_people(&s, 0.0f, 500u);
-    assert_int_equal(gentrack_init(&trk, &cfg, mem, need), GENTRACK_OK);
     for (f = 1; f <= 12; f++) {
         /* still for four frames (the tracks learn they stand), then 15 px a frame */
         view v;

@@ -158,37 +158,46 @@ static void test_running_quantile_settles(void **state)
     t_free(mem);
 }
 
-/* A fixed scale divides and clamps. */
-static void test_fixed_scale(void **state)
+/* Five boxes apart with these scores, one step in which every box starts a
+ * track: each track's confidence must be want[] of its box. The tracker
+ * lives in *mem (the caller frees it). */
+static gentrack_tracker *step_five(gentrack_config cfg, const float *scores, const float *want, uint8_t **mem)
 {
-    static const float scores[] = {25.0f, 100.0f, -3.0f, 50.0f, 12.5f};
-    static const float want[] = {0.5f, 1.0f, 0.0f, 1.0f, 0.25f};
-    gentrack_config cfg = score_config(50.0f);
-    const size_t need = gentrack_mem_size(&cfg);
-    uint8_t *mem = t_alloc(need, 1);
+    size_t need;
     gentrack_tracker *trk;
     gentrack_detection d[5];
     gentrack_result r;
     uint32_t k, t;
-    (void)state;
     cfg.birth_confidence = 0.0f; /* every box starts a track */
-    assert_int_equal(gentrack_init(&trk, &cfg, mem, need), GENTRACK_OK);
+    need = gentrack_mem_size(&cfg);
+    *mem = t_alloc(need, 1);
+    assert_int_equal(gentrack_init(&trk, &cfg, *mem, need), GENTRACK_OK);
     for (k = 0; k < 5; k++)
         d[k] = (gentrack_detection){20.0f + 120.0f * (float)k, 100.0f, 40.0f, 100.0f, scores[k], 0};
     assert_int_equal(gentrack_step(trk, d, 5, 1, &r), GENTRACK_OK);
     assert_int_equal(r.n_tracks, 5);
     for (t = 0; t < r.n_tracks; t++)
-        assert_feq(r.tracks[t].confidence, want[r.tracks[t].det_index]);
+        assert_near(r.tracks[t].confidence, want[r.tracks[t].det_index], 1e-6);
+    return trk;
+}
+
+/* A fixed scale divides and clamps. */
+static void test_fixed_scale(void **state)
+{
+    static const float scores[] = {25.0f, 100.0f, -3.0f, 50.0f, 12.5f};
+    static const float want[] = {0.5f, 1.0f, 0.0f, 1.0f, 0.25f};
+    uint8_t *mem;
+    gentrack_tracker *trk = step_five(score_config(50.0f), scores, want, &mem);
     /* a box from another sensor is read the same way */
-    {
-        const gentrack_detection box = {20.0f, 300.0f, 40.0f, 100.0f, 10.0f, 0};
-        uint32_t id;
-        assert_int_equal(gentrack_add_track(trk, &box, &id), GENTRACK_OK);
-        assert_int_equal(gentrack_step(trk, d, 0, 2, &r), GENTRACK_OK);
-        for (t = 0; t < r.n_tracks; t++)
-            if (r.tracks[t].id == id)
-                assert_feq(r.tracks[t].confidence, 0.2f);
-    }
+    const gentrack_detection box = {20.0f, 300.0f, 40.0f, 100.0f, 10.0f, 0};
+    gentrack_result r;
+    uint32_t id, t;
+    (void)state;
+    assert_int_equal(gentrack_add_track(trk, &box, &id), GENTRACK_OK);
+    assert_int_equal(gentrack_step(trk, &box, 0, 2, &r), GENTRACK_OK);
+    for (t = 0; t < r.n_tracks; t++)
+        if (r.tracks[t].id == id)
+            assert_feq(r.tracks[t].confidence, 0.2f);
     t_free(mem);
 }
 
@@ -199,23 +208,10 @@ static void test_floor(void **state)
 {
     static const float scores[] = {10.0f, 30.0f, 0.0f, -10.0f, 20.0f};
     static const float want[] = {0.65f, 1.0f, 0.3f, 0.0f, 1.0f};
-    gentrack_config cfg = score_config(0.0f);
-    const size_t need = gentrack_mem_size(&cfg);
-    uint8_t *mem = t_alloc(need, 1);
-    gentrack_tracker *trk;
-    gentrack_detection d[5];
-    gentrack_result r;
-    uint32_t k, t;
+    uint8_t *mem;
     (void)state;
-    cfg.birth_confidence = 0.0f;
-    assert_near(cfg.score_floor, 0.3f, 0.0);
-    assert_int_equal(gentrack_init(&trk, &cfg, mem, need), GENTRACK_OK);
-    for (k = 0; k < 5; k++)
-        d[k] = (gentrack_detection){20.0f + 120.0f * (float)k, 100.0f, 40.0f, 100.0f, scores[k], 0};
-    assert_int_equal(gentrack_step(trk, d, 5, 1, &r), GENTRACK_OK);
-    assert_int_equal(r.n_tracks, 5);
-    for (t = 0; t < r.n_tracks; t++)
-        assert_near(r.tracks[t].confidence, want[r.tracks[t].det_index], 1e-6);
+    assert_near(score_config(0.0f).score_floor, 0.3f, 0.0);
+    (void)step_five(score_config(0.0f), scores, want, &mem);
     t_free(mem);
 }
 
